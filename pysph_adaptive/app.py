@@ -1,0 +1,182 @@
+"""Base ``Application`` for the Yang & Kong scenes.
+
+A scene subclasses :class:`TwoPhaseApplication` and implements
+
+* :meth:`scene_effects` -- the :class:`~pysph_adaptive.scene.SceneEffects`
+  it needs (phases, gravity, solids, ...);
+* :meth:`create_particles` and :meth:`create_domain`;
+* optionally :meth:`scene_defaults` for its sound speeds etc.
+
+The base class adds the scheme's command-line options, validates every
+parameter before anything is compiled (a bad value ends the run with a
+one-line message naming the parameter and its range), builds only the
+declared equations, and prints a one-line summary at the end of the run.
+"""
+import sys
+import time
+
+import numpy as np
+from pysph.solver.application import Application
+from pysph.sph.scheme import add_bool_argument
+
+from .scene import H_UPDATES, PHASES, PhaseProperties, default_gas, default_liquid
+from .scheme import CONTINUITY_ACROSS, YangKongScheme
+from .scene import SceneEffects
+
+
+class TwoPhaseApplication(Application):
+    """Common options and set-up of the two-phase scenes."""
+
+    #: Scene defaults; subclasses override entries.
+    defaults = dict(c_liquid=100.0, c_gas=100.0, p_ref=1.0e4, tf=1e-3)
+
+    # -- to be provided by scenes ---------------------------------------
+    def scene_effects(self):
+        """Return the scene's :class:`SceneEffects` (after options are read)."""
+        raise NotImplementedError
+
+    def scene_phase_props(self):
+        """Per-phase properties; defaults are water and air with the sound
+        speeds of the options."""
+        o = self.options
+        props = {'liquid': default_liquid(c=o.c_liquid),
+                 'gas': default_gas(c=o.c_gas)}
+        return props
+
+    # -- PySPH Application API -------------------------------------------
+    def create_scheme(self):
+        eff = SceneEffects()
+        props = {'liquid': default_liquid(), 'gas': default_gas()}
+        return YangKongScheme(effects=eff, phase_props=props, dim=2)
+
+    def add_user_options(self, group):
+        d = self.defaults
+        group.add_argument('--c-liquid', type=float, default=d['c_liquid'],
+                           dest='c_liquid', help='Liquid sound speed, m/s '
+                           '(default %(default)s).')
+        group.add_argument('--c-gas', type=float, default=d['c_gas'],
+                           dest='c_gas', help='Gas sound speed, m/s '
+                           '(default %(default)s).')
+        group.add_argument('--p-ref', type=float, default=d['p_ref'],
+                           dest='p_ref', help='Reference pressure p_r of '
+                           'Eq. (15)-(16), Pa (default %(default)s).')
+        group.add_argument('--chi', type=float, default=0.05, dest='chi',
+                           help='Repulsion strength chi of Eq. (15) (> 0).')
+        group.add_argument('--zeta', type=float, default=4.0, dest='zeta',
+                           help='Repulsion exponent zeta of Eq. (15) (> 0).')
+        group.add_argument('--rep-eps', type=float, default=0.8,
+                           dest='rep_eps', help='Repulsion cut-off epsilon '
+                           'of Eq. (15), 0 < eps < 1.')
+        group.add_argument('--n-ref', type=float, default=28.0, dest='n_ref',
+                           help='Reference neighbour number N_r, Eq. (10).')
+        group.add_argument('--h-update', choices=H_UPDATES, default='eq9',
+                           dest='h_update', help='Smoothing-length update: '
+                           'eq9 (improved, default), eq8 (Hernquist-Katz) or '
+                           'constant.')
+        group.add_argument('--shepard-every', type=int, default=20,
+                           dest='shepard_every', help='Shepard density '
+                           're-initialisation (Eq. 17) every N steps; 0 = off.')
+        group.add_argument('--continuity-across', choices=CONTINUITY_ACROSS,
+                           default='lighter', dest='continuity_across',
+                           help='Continuity form for liquid-gas pairs '
+                           '(default %(default)s).')
+        group.add_argument('--cfl-acoustic', type=float, default=0.25,
+                           dest='cfl_acoustic', help='Safety factor of the '
+                           'acoustic time-step limit, (0, 1].')
+        add_bool_argument(group, 'repulsion', dest='repulsion',
+                          help='Use the repulsion of Eq. (15).', default=True)
+        add_bool_argument(group, 'viscosity', dest='viscosity',
+                          help='Use physical viscosity.', default=True)
+        self.add_scene_options(group)
+
+    def add_scene_options(self, group):
+        """Scene-specific options."""
+
+    def consume_user_options(self):
+        try:
+            self.consume_scene_options()
+            self.effects = self.scene_effects()
+            self.phase_props = {ph: pp for ph, pp in
+                                self.scene_phase_props().items()
+                                if ph in self.effects.phases}
+            o = self.options
+            self.scheme.configure(
+                effects=self.effects, phase_props=self.phase_props,
+                p_ref=o.p_ref, chi=o.chi, zeta=o.zeta, eps=o.rep_eps,
+                n_ref=o.n_ref, cfl=o.cfl_acoustic,
+                continuity_across=o.continuity_across)
+        except ValueError as exc:
+            self._fail(str(exc))
+
+    def consume_scene_options(self):
+        """Read and validate scene-specific options (raise ValueError)."""
+
+    def _fail(self, msg):
+        """Stop with a clear one-line message, before any compile."""
+        sys.stderr.write('error: %s\n' % msg)
+        raise SystemExit(2)
+
+    def configure_scheme(self):
+        tf = self.options.final_time
+        if tf is None:
+            tf = self.defaults['tf']
+        if tf <= 0:
+            self._fail('tf (end time) must be > 0 s, got %r' % tf)
+        self.scheme.configure_solver(tf=tf, dt=self.initial_dt(),
+                                     pfreq=self.default_pfreq())
+
+    def initial_dt(self):
+        """A safe first time step; adaptive stepping takes over after it."""
+        return 1e-9
+
+    def default_pfreq(self):
+        return 1000000
+
+    def create_tools(self):
+        return self.scheme.get_tools(self)
+
+    def create_nnps(self):
+        return None
+
+    # -- run summary ----------------------------------------------------
+    def run(self, argv=None):
+        t0 = time.perf_counter()
+        super(TwoPhaseApplication, self).run(argv)
+        self.wall_time = time.perf_counter() - t0
+        counts = {pa.name: pa.get_number_of_particles(real=True)
+                  for pa in self.particles}
+        print('pysph_adaptive: %s done: t = %.4g s, %d steps, particles %s, '
+              'wall time %.1f s' % (self.__class__.__name__, self.solver.t,
+                                    self.solver.count, counts,
+                                    self.wall_time))
+
+
+def phase_colours():
+    return {'liquid': '#1f5fbf', 'gas': '#d9d9d9', 'wall': '#333333'}
+
+
+def plot_phases(fname, arrays, title='', scale=1e3, unit='mm'):
+    """Write a PNG of the particles coloured by phase."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    colours = phase_colours()
+    fig, ax = plt.subplots(figsize=(10, 5.5))
+    order = [n for n in ('gas', 'liquid') if n in arrays] + \
+        [n for n in arrays if n not in ('gas', 'liquid')]
+    for name in order:
+        pa = arrays[name]
+        x = pa.get('x') * scale
+        y = pa.get('y') * scale
+        h = pa.get('h') * scale
+        size = max(0.2, 2.0 * float(np.median(h)) * 72 / 25.4 * 3) if len(h) else 1
+        ax.scatter(x, y, s=size, c=colours.get(name, '#aa5500'), lw=0,
+                   label='%s (%d)' % (name, len(x)))
+    ax.set_aspect('equal')
+    ax.set_xlabel('x (%s)' % unit)
+    ax.set_ylabel('y (%s)' % unit)
+    ax.set_title(title)
+    ax.legend(loc='upper right', markerscale=6, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(fname, dpi=150)
+    plt.close(fig)

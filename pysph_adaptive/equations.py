@@ -1,0 +1,508 @@
+r"""Equations of the Yang & Kong two-phase SPH scheme, one physics term per class.
+
+Every pair interaction uses the Hernquist-Katz symmetric kernel of Eqs. (6)-(7),
+:math:`\bar W_{ij} = \tfrac12[W(r_{ij}, h_i) + W(r_{ij}, h_j)]` and
+:math:`\nabla_i \bar W_{ij} = \tfrac12[\nabla_i W(r_{ij}, h_i) + \nabla_i W(r_{ij}, h_j)]`,
+written with PySPH's precomputed ``WI/WJ`` and ``DWI/DWJ``; never the kernel of
+the averaged smoothing length.
+
+Per-phase constants live on each particle array (``c0``, ``rho_ref``,
+``p_ref``, ``alpha_av``, ``beta_av``), not in the equations, so one compiled
+class serves both phases.
+
+References
+----------
+.. [YangKong] X. Yang, S.-C. Kong, "Adaptive resolution for multiphase
+   smoothed particle hydrodynamics".
+.. [HernquistKatz1989] L. Hernquist, N. Katz, ApJS 70 (1989) 419-446.
+.. [Monaghan1992] J.J. Monaghan, Annu. Rev. Astron. Astrophys. 30 (1992) 543.
+.. [Adami2012] S. Adami, X.Y. Hu, N.A. Adams, J. Comput. Phys. 231 (2012)
+   7057-7075.
+.. [BonetLok1999] J. Bonet, T.-S. Lok, CMAME 180 (1999) 97-115.
+"""
+from math import sqrt, pow
+
+from pysph.sph.equation import Equation
+
+
+class StateEquation(Equation):
+    r"""**Equation of state** -- Eq. (16) of Yang & Kong.
+
+    .. math:: p = c^2 (\rho - \rho_r) + p_r
+
+    with the phase's ``c0``, ``rho_ref`` and ``p_ref`` read from constants
+    of the destination array.
+    """
+
+    def initialize(self, d_idx, d_p, d_rho, d_c0, d_rho_ref, d_p_ref):
+        c = d_c0[0]
+        d_p[d_idx] = c * c * (d_rho[d_idx] - d_rho_ref[0]) + d_p_ref[0]  # Eq. (16)
+
+
+class ContinuityEquation(Equation):
+    r"""**Continuity, same phase** -- Eq. (11) of Yang & Kong.
+
+    .. math:: \frac{d\rho_i}{dt} = \sum_j m_j (\mathbf{u}_i - \mathbf{u}_j)
+              \cdot \nabla_i \bar W_{ij}
+    """
+
+    def initialize(self, d_idx, d_arho):
+        d_arho[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, d_arho, VIJ, DWI, DWJ):
+        vdotdw = 0.5 * (VIJ[0] * (DWI[0] + DWJ[0]) + VIJ[1] * (DWI[1] + DWJ[1])
+                        + VIJ[2] * (DWI[2] + DWJ[2]))
+        d_arho[d_idx] += s_m[s_idx] * vdotdw  # Eq. (11)
+
+
+class ContinuityOtherPhase(Equation):
+    r"""**Continuity across the interface** -- Eq. (11) of Yang & Kong in
+    volume form.
+
+    .. math:: \frac{d\rho_i}{dt} \mathrel{+}= \rho_i \sum_{j \in \text{other
+              phase}} \frac{m_j}{\rho_j} (\mathbf{u}_i - \mathbf{u}_j)
+              \cdot \nabla_i \bar W_{ij}
+
+    For pairs of one phase :math:`\rho_i \approx \rho_j` and this is Eq. (11).
+    Across a 1000 : 1.29 interface Eq. (11) with :math:`m_j` would give a gas
+    particle the density rate of the liquid (775 times too large); weighting
+    by the neighbour's volume :math:`m_j/\rho_j` keeps the rate of each
+    phase in its own density scale.  This is the only place where the scheme
+    departs from the paper's written equations; the paper's form is
+    available with ``continuity_across='mass'`` in the scheme.
+    """
+
+    def initialize(self, d_idx, d_arho):
+        d_arho[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_rho, s_m, s_rho, d_arho, VIJ, DWI, DWJ):
+        vdotdw = 0.5 * (VIJ[0] * (DWI[0] + DWJ[0]) + VIJ[1] * (DWI[1] + DWJ[1])
+                        + VIJ[2] * (DWI[2] + DWJ[2]))
+        d_arho[d_idx] += d_rho[d_idx] * s_m[s_idx] / s_rho[s_idx] * vdotdw  # Eq. (11)
+
+
+class ContinuityOtherPhaseLighter(Equation):
+    r"""**Continuity across the interface, lighter mass** -- Eq. (11) of
+    Yang & Kong with the smaller of the two mass weights.
+
+    .. math:: \frac{d\rho_i}{dt} \mathrel{+}= \sum_{j \in \text{other
+              phase}} \min\left(m_j, \rho_i \frac{m_j}{\rho_j}\right)
+              (\mathbf{u}_i - \mathbf{u}_j) \cdot \nabla_i \bar W_{ij}
+
+    For a liquid particle this is Eq. (11) as printed (:math:`m_j` of the
+    gas neighbour, so the liquid is not compressed by gas it pushes
+    aside); for a gas particle it is the volume form of
+    :class:`ContinuityOtherPhase` (the liquid acts on the gas as a moving
+    boundary, not with 775 times the gas mass).
+    """
+
+    def initialize(self, d_idx, d_arho):
+        d_arho[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_rho, s_m, s_rho, d_arho, VIJ, DWI, DWJ):
+        vdotdw = 0.5 * (VIJ[0] * (DWI[0] + DWJ[0]) + VIJ[1] * (DWI[1] + DWJ[1])
+                        + VIJ[2] * (DWI[2] + DWJ[2]))
+        mj = min(s_m[s_idx], d_rho[d_idx] * s_m[s_idx] / s_rho[s_idx])
+        d_arho[d_idx] += mj * vdotdw  # Eq. (11)
+
+
+class ContinuitySolid(Equation):
+    r"""**Continuity, solid neighbours** -- Eq. (11) of Yang & Kong with the
+    wall particle's mass taken as :math:`m_w = \rho_i V_w`.
+
+    .. math:: \frac{d\rho_i}{dt} \mathrel{+}= \rho_i \sum_w V_w
+              (\mathbf{u}_i - \mathbf{u}_w) \cdot \nabla_i \bar W_{iw}
+
+    :math:`\mathbf{u}_w` is the wall velocity (zero for fixed walls, the
+    prescribed or rigid-body velocity for moving solids).
+    """
+
+    def initialize(self, d_idx, d_arho):
+        d_arho[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_rho, s_V, d_arho, VIJ, DWI, DWJ):
+        vdotdw = 0.5 * (VIJ[0] * (DWI[0] + DWJ[0]) + VIJ[1] * (DWI[1] + DWJ[1])
+                        + VIJ[2] * (DWI[2] + DWJ[2]))
+        d_arho[d_idx] += d_rho[d_idx] * s_V[s_idx] * vdotdw  # Eq. (11), m_w = rho_i V_w
+
+
+class MomentumPressure(Equation):
+    r"""**Pressure term of the momentum equation** -- Eq. (12) of Yang & Kong.
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\sum_j m_j
+              \frac{p_i + p_j}{\rho_i \rho_j} \nabla_i \bar W_{ij}
+
+    Antisymmetric in :math:`i, j`, so total momentum is conserved.
+    """
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = 0.0
+        d_av[d_idx] = 0.0
+        d_aw[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_rho, s_rho, d_p, s_p, s_m, d_au, d_av, d_aw,
+             DWI, DWJ):
+        fac = -0.5 * s_m[s_idx] * (d_p[d_idx] + s_p[s_idx]) / (d_rho[d_idx] * s_rho[s_idx])  # Eq. (12)
+        d_au[d_idx] += fac * (DWI[0] + DWJ[0])
+        d_av[d_idx] += fac * (DWI[1] + DWJ[1])
+        d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
+
+
+class MomentumPressureSolid(Equation):
+    r"""**Pressure term, solid neighbours** -- Eq. (12) of Yang & Kong with
+    the wall pressure of [Adami2012]_.
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\sum_w V_w
+              \frac{p_i + p_w^{(k)}}{\rho_i} \nabla_i \bar W_{iw}
+
+    :math:`m_w/\rho_w = V_w`; :math:`p_w^{(k)}` is the wall pressure
+    extrapolated from phase :math:`k` of the destination
+    (:class:`SolidWallPressure`), held in ``pw0`` (liquid) or ``pw1`` (gas).
+    """
+
+    def __init__(self, dest, sources, slot=0):
+        self.slot = slot
+        super(MomentumPressureSolid, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] = 0.0
+        d_av[d_idx] = 0.0
+        d_aw[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_rho, d_p, s_V, s_pw0, s_pw1, d_au, d_av,
+             d_aw, DWI, DWJ):
+        if self.slot == 0:
+            pw = s_pw0[s_idx]
+        else:
+            pw = s_pw1[s_idx]
+        fac = -0.5 * s_V[s_idx] * (d_p[d_idx] + pw) / d_rho[d_idx]  # Eq. (12)
+        d_au[d_idx] += fac * (DWI[0] + DWJ[0])
+        d_av[d_idx] += fac * (DWI[1] + DWJ[1])
+        d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
+
+
+class SolidWallPressure(Equation):
+    r"""**Wall pressure seen by one phase** -- [Adami2012]_ Eq. (27).
+
+    .. math:: p_w^{(k)} = \frac{\sum_{f \in k} p_f \bar W_{wf} + (\mathbf{g} -
+              \mathbf{a}_w) \cdot \sum_{f \in k} \rho_f (\mathbf{r}_w -
+              \mathbf{r}_f) \bar W_{wf}}{\sum_{f \in k} \bar W_{wf}}
+
+    Each phase gets its own wall pressure (slot 0 liquid, 1 gas), so a wall
+    in contact with both does not feel a 1000 : 1.29 density mix.  A wall
+    particle with no neighbour of the phase gets ``p_ref``.
+    :math:`\mathbf{a}_w` is the solid's acceleration (``abx, aby, abz``),
+    which lets the same wall carry a rigid body.
+    """
+
+    def __init__(self, dest, sources, slot=0, gx=0.0, gy=0.0, gz=0.0,
+                 p_ref=0.0):
+        self.slot = slot
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        self.p_ref = p_ref
+        super(SolidWallPressure, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_pw0, d_pw1, d_wsum0, d_wsum1):
+        if self.slot == 0:
+            d_pw0[d_idx] = 0.0
+            d_wsum0[d_idx] = 0.0
+        else:
+            d_pw1[d_idx] = 0.0
+            d_wsum1[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_pw0, d_pw1, d_wsum0, d_wsum1, d_abx, d_aby,
+             d_abz, s_p, s_rho, XIJ, WI, WJ):
+        w = 0.5 * (WI + WJ)
+        gdotx = ((self.gx - d_abx[d_idx]) * XIJ[0] + (self.gy - d_aby[d_idx]) * XIJ[1]
+                 + (self.gz - d_abz[d_idx]) * XIJ[2])
+        val = (s_p[s_idx] + gdotx * s_rho[s_idx]) * w  # Adami (2012) Eq. (27)
+        if self.slot == 0:
+            d_pw0[d_idx] += val
+            d_wsum0[d_idx] += w
+        else:
+            d_pw1[d_idx] += val
+            d_wsum1[d_idx] += w
+
+    def post_loop(self, d_idx, d_pw0, d_pw1, d_wsum0, d_wsum1):
+        if self.slot == 0:
+            if d_wsum0[d_idx] > 1e-12:
+                d_pw0[d_idx] /= d_wsum0[d_idx]
+            else:
+                d_pw0[d_idx] = self.p_ref
+        else:
+            if d_wsum1[d_idx] > 1e-12:
+                d_pw1[d_idx] /= d_wsum1[d_idx]
+            else:
+                d_pw1[d_idx] = self.p_ref
+
+
+class MonaghanArtificialViscosity(Equation):
+    r"""**Artificial viscosity** -- Eqs. (12)-(14) of Yang & Kong [Monaghan1992]_.
+
+    .. math::
+        \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\sum_j m_j \Pi_{ij}
+        \nabla_i \bar W_{ij}, \qquad
+        \Pi_{ij} = \frac{-\alpha (c_i + c_j) \mu_{ij} + 2\beta\mu_{ij}^2}
+        {\rho_i + \rho_j} \text{ if } \mathbf{u}_{ij}\cdot\mathbf{r}_{ij} < 0,
+
+        \mu_{ij} = \frac{(h_i + h_j)\,\mathbf{u}_{ij}\cdot\mathbf{r}_{ij}}
+        {2 (r_{ij}^2 + \eta)}, \qquad \eta = 0.01 (h_i + h_j)^2 / 4
+
+    :math:`\alpha, \beta` are per phase (constants ``alpha_av``,
+    ``beta_av``: liquid 0.01/0, gas 1/2 as in the paper).  For a liquid-gas
+    pair the arithmetic means :math:`\tfrac12(\alpha_i+\alpha_j)` are used so
+    that :math:`\Pi_{ij} = \Pi_{ji}` and momentum is conserved exactly.
+    The largest :math:`|\mu_{ij}|` is kept in ``mumax`` for the time step.
+    """
+
+    def initialize(self, d_idx, d_mumax):
+        d_mumax[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_h, s_h, d_rho, s_rho, s_m, d_c0, s_c0,
+             d_alpha_av, s_alpha_av, d_beta_av, s_beta_av, d_au, d_av, d_aw,
+             d_mumax, VIJ, XIJ, R2IJ, DWI, DWJ):
+        vdotx = VIJ[0] * XIJ[0] + VIJ[1] * XIJ[1] + VIJ[2] * XIJ[2]
+        if vdotx < 0.0:
+            hsum = d_h[d_idx] + s_h[s_idx]
+            eta = 0.01 * hsum * hsum / 4.0
+            muij = hsum * vdotx / (2.0 * (R2IJ + eta))  # Eq. (14)
+            alpha = 0.5 * (d_alpha_av[0] + s_alpha_av[0])
+            beta = 0.5 * (d_beta_av[0] + s_beta_av[0])
+            piij = ((-alpha * (d_c0[0] + s_c0[0]) * muij + 2.0 * beta * muij * muij)
+                    / (d_rho[d_idx] + s_rho[s_idx]))  # Eq. (13)
+            fac = -0.5 * s_m[s_idx] * piij  # Eq. (12)
+            d_au[d_idx] += fac * (DWI[0] + DWJ[0])
+            d_av[d_idx] += fac * (DWI[1] + DWJ[1])
+            d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
+            if -muij > d_mumax[d_idx]:
+                d_mumax[d_idx] = -muij
+
+
+class PhysicalViscosity(Equation):
+    r"""**Physical viscosity** -- last term of Eq. (12) of Yang & Kong.
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= \sum_j
+        \frac{4 m_j \mu_i \mu_j (\mathbf{r}_i - \mathbf{r}_j)\cdot\nabla_i\bar W_{ij}}
+        {\rho_i\rho_j(\mu_i + \mu_j)(r_{ij}^2 + \eta)} (\mathbf{u}_i - \mathbf{u}_j)
+
+    with per-particle dynamic viscosity ``mu`` and
+    :math:`\eta = 0.01 (h_i + h_j)^2/4`.
+    """
+
+    def loop(self, d_idx, s_idx, d_rho, s_rho, s_m, d_mu, s_mu, d_h, s_h,
+             d_au, d_av, d_aw, VIJ, XIJ, R2IJ, DWI, DWJ):
+        musum = d_mu[d_idx] + s_mu[s_idx]
+        if musum > 0.0:
+            hsum = d_h[d_idx] + s_h[s_idx]
+            eta = 0.01 * hsum * hsum / 4.0
+            xdotdw = 0.5 * (XIJ[0] * (DWI[0] + DWJ[0]) + XIJ[1] * (DWI[1] + DWJ[1])
+                            + XIJ[2] * (DWI[2] + DWJ[2]))
+            fac = (4.0 * s_m[s_idx] * d_mu[d_idx] * s_mu[s_idx] * xdotdw
+                   / (d_rho[d_idx] * s_rho[s_idx] * musum * (R2IJ + eta)))  # Eq. (12)
+            d_au[d_idx] += fac * VIJ[0]
+            d_av[d_idx] += fac * VIJ[1]
+            d_aw[d_idx] += fac * VIJ[2]
+
+
+class PhysicalViscositySolid(Equation):
+    r"""**Physical viscosity, solid neighbours** -- Eq. (12) of Yang & Kong
+    with :math:`m_w/\rho_w = V_w` and :math:`\mu_w = \mu_i` (no-slip on the
+    wall velocity).
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= \sum_w
+        \frac{2 V_w \mu_i (\mathbf{r}_i - \mathbf{r}_w)\cdot\nabla_i\bar W_{iw}}
+        {\rho_i (r_{iw}^2 + \eta)} (\mathbf{u}_i - \mathbf{u}_w)
+    """
+
+    def loop(self, d_idx, s_idx, d_rho, s_V, d_mu, d_h, s_h, d_au, d_av, d_aw,
+             VIJ, XIJ, R2IJ, DWI, DWJ):
+        hsum = d_h[d_idx] + s_h[s_idx]
+        eta = 0.01 * hsum * hsum / 4.0
+        xdotdw = 0.5 * (XIJ[0] * (DWI[0] + DWJ[0]) + XIJ[1] * (DWI[1] + DWJ[1])
+                        + XIJ[2] * (DWI[2] + DWJ[2]))
+        fac = 2.0 * s_V[s_idx] * d_mu[d_idx] * xdotdw / (d_rho[d_idx] * (R2IJ + eta))  # Eq. (12)
+        d_au[d_idx] += fac * VIJ[0]
+        d_av[d_idx] += fac * VIJ[1]
+        d_aw[d_idx] += fac * VIJ[2]
+
+
+class CloseParticleRepulsion(Equation):
+    r"""**Repulsion of close particles** -- Eq. (15) of Yang & Kong.
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\chi
+        \left(\frac{r_c}{r_{ij}}\right)^\zeta m_j
+        \frac{p_i + p_j + p_r}{\rho_i\rho_j} \nabla_i \bar W_{ij},
+        \qquad r_{ij} < r_c = \varepsilon \frac{V_i^{1/d} + V_j^{1/d}}{2}
+
+    :math:`V = m/\rho`.  Eq. (15) prints the term with a plus sign; since
+    :math:`\nabla_i \bar W_{ij}` points from *i* towards *j*, a plus would
+    pull close pairs together, so the sign here makes the force repulsive as
+    the text describes.  Defaults (see the scheme): :math:`\chi = 0.05`
+    (the Grenier et al. interface term uses 0.05-0.08 on the same pressure
+    scale), :math:`\zeta = 4`, :math:`\varepsilon = 0.8` (acts only below
+    0.8 of the local spacing, so never on an ordered lattice).
+    """
+
+    def __init__(self, dest, sources, chi=0.05, zeta=4.0, eps=0.8, p_ref=0.0,
+                 dim=2):
+        self.chi = chi
+        self.zeta = zeta
+        self.eps = eps
+        self.p_ref = p_ref
+        self.inv_dim = 1.0 / dim
+        super(CloseParticleRepulsion, self).__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, d_m, s_m, d_rho, s_rho, d_p, s_p, d_au, d_av,
+             d_aw, RIJ, DWI, DWJ):
+        vi = d_m[d_idx] / d_rho[d_idx]
+        vj = s_m[s_idx] / s_rho[s_idx]
+        rc = self.eps * 0.5 * (pow(vi, self.inv_dim) + pow(vj, self.inv_dim))
+        if RIJ < rc and RIJ > 1e-12:
+            fac = (-0.5 * self.chi * pow(rc / RIJ, self.zeta) * s_m[s_idx]
+                   * (d_p[d_idx] + s_p[s_idx] + self.p_ref)
+                   / (d_rho[d_idx] * s_rho[s_idx]))  # Eq. (15)
+            d_au[d_idx] += fac * (DWI[0] + DWJ[0])
+            d_av[d_idx] += fac * (DWI[1] + DWJ[1])
+            d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
+
+
+class Gravity(Equation):
+    r"""**Body force** -- the :math:`\mathbf{g}` of Eq. (12) of Yang & Kong.
+
+    Added in ``post_loop`` so it follows the terms that zero the acceleration.
+    """
+
+    def __init__(self, dest, sources, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super(Gravity, self).__init__(dest, sources)
+
+    def post_loop(self, d_idx, d_au, d_av, d_aw):
+        d_au[d_idx] += self.gx  # Eq. (12)
+        d_av[d_idx] += self.gy
+        d_aw[d_idx] += self.gz
+
+
+class NeighbourCount(Equation):
+    r"""**Neighbour count** :math:`N_i` and :math:`\sum_j h_j` for Eqs. (8)-(9).
+
+    Counts every particle (any phase or solid, itself included) with
+    :math:`r_{ij} < 2 h_i`, the support of particle *i*.
+    """
+
+    def initialize(self, d_idx, d_nnbr, d_hsum):
+        d_nnbr[d_idx] = 0.0
+        d_hsum[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_h, s_h, d_nnbr, d_hsum, RIJ):
+        if RIJ < 2.0 * d_h[d_idx]:
+            d_nnbr[d_idx] += 1.0
+            d_hsum[d_idx] += s_h[s_idx]
+
+
+class SmoothingLengthHernquistKatz(Equation):
+    r"""**Variable smoothing length of Hernquist & Katz** -- Eq. (8) of Yang & Kong.
+
+    .. math:: h_i^{n+1} = \frac{h_i^n}{2}\left(1 + \left(\frac{N_r}{N_i^n}
+              \right)^{1/d}\right)
+
+    (square root in 2D as printed).  Writes ``h_new``; the integrator step
+    copies it into ``h`` at the end of the time step.  Must follow
+    :class:`NeighbourCount` in the same group.
+    """
+
+    def __init__(self, dest, sources, n_ref=28.0, dim=2):
+        self.n_ref = n_ref
+        self.inv_dim = 1.0 / dim
+        super(SmoothingLengthHernquistKatz, self).__init__(dest, sources)
+
+    def post_loop(self, d_idx, d_h, d_h_new, d_nnbr):
+        n = max(d_nnbr[d_idx], 1.0)
+        d_h_new[d_idx] = 0.5 * d_h[d_idx] * (1.0 + pow(self.n_ref / n, self.inv_dim))  # Eq. (8)
+
+
+class SmoothingLengthYangKong(Equation):
+    r"""**Improved variable smoothing length** -- Eq. (9) of Yang & Kong.
+
+    .. math:: h_i^{n+1} = \frac12\left[\frac{h_i^n}{2}\left(1 +
+              \left(\frac{N_r}{N_i^n}\right)^{1/d}\right) +
+              \frac{1}{N_i^n}\sum_j h_j^n\right]
+
+    Writes ``h_new``; must follow :class:`NeighbourCount` in the same group.
+    """
+
+    def __init__(self, dest, sources, n_ref=28.0, dim=2):
+        self.n_ref = n_ref
+        self.inv_dim = 1.0 / dim
+        super(SmoothingLengthYangKong, self).__init__(dest, sources)
+
+    def post_loop(self, d_idx, d_h, d_h_new, d_nnbr, d_hsum):
+        n = max(d_nnbr[d_idx], 1.0)
+        hk = 0.5 * d_h[d_idx] * (1.0 + pow(self.n_ref / n, self.inv_dim))
+        d_h_new[d_idx] = 0.5 * (hk + d_hsum[d_idx] / n)  # Eq. (9)
+
+
+class TimeStepLimit(Equation):
+    r"""**Per-particle stable time step**, written to ``dt_adapt``.
+
+    .. math:: \Delta t_i = \min\left(C_a \frac{h_i}{c_i + |\mathbf{u}_i| +
+        0.6(\alpha c_i + 2\beta\mu_{\max,i})},\;
+        C_f\sqrt{\frac{h_i}{|\mathbf{a}_i|}},\;
+        C_v \frac{\rho_i h_i^2}{\mu_i}\right)
+
+    Monaghan's acoustic limit with the artificial viscosity [Monaghan1992]_,
+    the force limit and the viscous limit.  PySPH takes the minimum over all
+    particles.  :math:`c_i` is the phase's ``c_eff`` (EOS sound speed raised
+    by the background pressure, see the scheme).
+    """
+
+    def __init__(self, dest, sources, c_acoustic=0.25, c_force=0.25,
+                 c_visc=0.125):
+        self.c_acoustic = c_acoustic
+        self.c_force = c_force
+        self.c_visc = c_visc
+        super(TimeStepLimit, self).__init__(dest, sources)
+
+    def post_loop(self, d_idx, d_h, d_u, d_v, d_w, d_au, d_av, d_aw, d_rho,
+                  d_mu, d_mumax, d_c_eff, d_alpha_av, d_beta_av, d_dt_adapt):
+        h = d_h[d_idx]
+        c = d_c_eff[0]
+        speed = sqrt(d_u[d_idx] * d_u[d_idx] + d_v[d_idx] * d_v[d_idx]
+                     + d_w[d_idx] * d_w[d_idx])
+        dt = self.c_acoustic * h / (c + speed + 0.6 * (d_alpha_av[0] * c
+                                    + 2.0 * d_beta_av[0] * d_mumax[d_idx]))
+        amag = sqrt(d_au[d_idx] * d_au[d_idx] + d_av[d_idx] * d_av[d_idx]
+                    + d_aw[d_idx] * d_aw[d_idx])
+        if amag > 1e-30:
+            dt = min(dt, self.c_force * sqrt(h / amag))
+        if d_mu[d_idx] > 0.0:
+            dt = min(dt, self.c_visc * d_rho[d_idx] * h * h / d_mu[d_idx])
+        d_dt_adapt[d_idx] = dt
+
+
+class ShepardDensity(Equation):
+    r"""**Shepard density re-initialisation** -- Eq. (17) of Yang & Kong
+    [BonetLok1999]_.
+
+    .. math:: \bar\rho_i = \frac{\sum_j m_j \bar W_{ij}}{\sum_j
+              \frac{m_j}{\rho_j} \bar W_{ij}}
+
+    evaluated with the cubic spline of Eq. (18) and sources of the
+    destination's own phase only (so the interface is not smeared).
+    """
+
+    def initialize(self, d_idx, d_rhotmp, d_vwsum):
+        d_rhotmp[d_idx] = 0.0
+        d_vwsum[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_rhotmp, d_vwsum, WI, WJ):
+        w = 0.5 * (WI + WJ)
+        d_rhotmp[d_idx] += s_m[s_idx] * w
+        d_vwsum[d_idx] += s_m[s_idx] / s_rho[s_idx] * w
+
+    def post_loop(self, d_idx, d_rho, d_rhotmp, d_vwsum):
+        if d_vwsum[d_idx] > 1e-30:
+            d_rho[d_idx] = d_rhotmp[d_idx] / d_vwsum[d_idx]  # Eq. (17)

@@ -1,0 +1,320 @@
+"""The Yang & Kong two-phase variable-h scheme, assembled from a scene's
+declaration (:class:`~pysph_adaptive.scene.SceneEffects`).
+
+Only the declared effects are compiled: no gas equations in a liquid-only
+scene, no wall equations without solids, no body force without gravity, and
+so on.  See :meth:`YangKongScheme.get_equations`.
+"""
+from math import sqrt
+
+import numpy as np
+from pysph.base.utils import get_particle_array
+from pysph.sph.equation import Group
+from pysph.sph.scheme import Scheme
+
+from .kernels import YangKongKernel
+from .scene import PHASES, PhaseProperties, SceneEffects, _check
+from . import equations as eq
+
+#: Forms of the continuity equation for pairs of unlike phases.
+CONTINUITY_ACROSS = ('lighter', 'volume', 'mass')
+
+#: Per-particle properties of a fluid array (besides PySPH's defaults).
+FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
+               'u0', 'v0', 'w0', 'rho0', 'mu', 'mumax', 'nnbr', 'hsum',
+               'h_new', 'dt_adapt', 'rhotmp', 'vwsum')
+#: Per-particle properties of a solid array.
+SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
+               'x0', 'y0', 'z0')
+FLUID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h', 'mu',
+                'uid', 'pid', 'gid', 'tag']
+SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'h', 'V', 'pw0', 'pw1', 'pid',
+                'gid', 'tag']
+
+
+def add_fluid_properties(pa):
+    """Give a fluid array every property the scheme may use."""
+    for prop in FLUID_PROPS:
+        if prop not in pa.properties:
+            pa.add_property(prop)
+    if 'uid' not in pa.properties:
+        pa.add_property('uid', type='long')
+    pa.set_output_arrays(FLUID_OUTPUT)
+
+
+def add_solid_properties(pa):
+    """Give a solid array every property the scheme may use."""
+    for prop in SOLID_PROPS:
+        if prop not in pa.properties:
+            pa.add_property(prop)
+    pa.set_output_arrays(SOLID_OUTPUT)
+
+
+def make_fluid(name, x, y, dx, props, hdx=1.5, z=None, u=0.0, v=0.0,
+               dim=2, uid_start=0):
+    """A fluid particle array on points ``x, y`` of spacing ``dx``.
+
+    Mass :math:`m = \\rho_r \\Delta s^d`, ``h = hdx * dx``, density
+    :math:`\\rho_r`, viscosity from ``props`` (a
+    :class:`~pysph_adaptive.scene.PhaseProperties`).
+    """
+    _check(name in PHASES, "fluid array name %r not one of %s"
+           % (name, ', '.join(PHASES)))
+    _check(np.all(np.asarray(dx) > 0), "dx: particle spacing must be > 0, got %r"
+           % (dx,))
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    n = len(x)
+    dx = np.broadcast_to(np.asarray(dx, dtype=float), (n,))
+    z = np.zeros(n) if z is None else np.asarray(z, dtype=float).ravel()
+    pa = get_particle_array(
+        name=name, x=x, y=y, z=z, u=np.broadcast_to(u, (n,)).copy(),
+        v=np.broadcast_to(v, (n,)).copy(), m=props.rho_ref * dx**dim,
+        h=hdx * dx, rho=np.full(n, props.rho_ref))
+    add_fluid_properties(pa)
+    pa.mu[:] = props.mu
+    pa.uid[:] = np.arange(uid_start, uid_start + n)
+    return pa
+
+
+def make_solid(name, x, y, dx, hdx=1.5, z=None, u=0.0, v=0.0, dim=2):
+    """A solid (wall) particle array of spacing ``dx``: volume
+    :math:`V = \\Delta s^d`, ``h = hdx * dx``, velocity ``u, v``."""
+    _check(name not in PHASES, "solid array name %r is a fluid phase" % name)
+    _check(dx > 0, "dx: particle spacing must be > 0, got %r" % (dx,))
+    x = np.asarray(x, dtype=float).ravel()
+    y = np.asarray(y, dtype=float).ravel()
+    n = len(x)
+    z = np.zeros(n) if z is None else np.asarray(z, dtype=float).ravel()
+    pa = get_particle_array(name=name, x=x, y=y, z=z, h=np.full(n, hdx * dx),
+                            m=np.full(n, dx**dim), rho=np.ones(n),
+                            u=np.broadcast_to(u, (n,)).copy(),
+                            v=np.broadcast_to(v, (n,)).copy())
+    add_solid_properties(pa)
+    pa.V[:] = dx**dim
+    return pa
+
+
+class YangKongScheme(Scheme):
+    r"""Two-phase weakly compressible SPH of Yang & Kong (Sec. 2).
+
+    Parameters
+    ----------
+    effects : SceneEffects
+        What the scene needs; only that is compiled.
+    phase_props : dict
+        :class:`PhaseProperties` per phase in ``effects.phases``.
+    dim : int
+        1, 2 or 3.
+    p_ref : float
+        Reference pressure :math:`p_r` of Eqs. (15)-(16), Pa, the same in
+        every phase so both are in equilibrium at rest (:math:`\rho =
+        \rho_r \Rightarrow p = p_r`).  The paper leaves it open; it must be
+        > 0 for the repulsion of Eq. (15) to act at rest.  Its cost is a
+        stiffer light phase: a uniform background pressure restores
+        disordered particles with a speed :math:`\sqrt{2p_r/\rho}`, which
+        enters the time step through ``c_eff``.
+    chi, zeta, eps : float
+        Repulsion of Eq. (15): strength :math:`\chi > 0`, exponent
+        :math:`\zeta > 0`, cut-off fraction :math:`0 < \varepsilon < 1`.
+    n_ref : float
+        Reference neighbour number :math:`N_r` of Eqs. (8)-(10) (28 in 2D).
+    cfl, cfl_force, cfl_visc : float
+        Safety factors of the acoustic, force and viscous time-step limits.
+    continuity_across : str
+        ``'volume'`` (default; see :class:`~pysph_adaptive.equations.ContinuityOtherPhase`)
+        or ``'mass'`` (Eq. (11) literally, with :math:`m_j` of the other phase).
+    """
+
+    def __init__(self, effects, phase_props, dim=2, p_ref=1.0e4, chi=0.05,
+                 zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
+                 cfl_visc=0.125, continuity_across='lighter'):
+        _check(isinstance(effects, SceneEffects),
+               "effects must be a SceneEffects, got %r" % type(effects))
+        self.effects = effects
+        self.phase_props = dict(phase_props)
+        self.dim = dim
+        self.p_ref = p_ref
+        self.chi = chi
+        self.zeta = zeta
+        self.eps = eps
+        self.n_ref = n_ref
+        self.cfl = cfl
+        self.cfl_force = cfl_force
+        self.cfl_visc = cfl_visc
+        self.continuity_across = continuity_across
+        self.validate()
+        super(YangKongScheme, self).__init__(
+            fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
+
+    # -- validation ---------------------------------------------------
+    def validate(self):
+        """Check every parameter; raises ``ValueError`` naming it."""
+        self.effects.validate()
+        _check(self.dim in (1, 2, 3), "dim must be 1, 2 or 3, got %r"
+               % (self.dim,))
+        for ph in self.effects.phases:
+            _check(ph in self.phase_props,
+                   "phase_props: no properties given for phase %r" % ph)
+            _check(isinstance(self.phase_props[ph], PhaseProperties),
+                   "phase_props[%r] must be a PhaseProperties" % ph)
+            self.phase_props[ph].validate(ph)
+        for ph in self.phase_props:
+            _check(ph in self.effects.phases,
+                   "phase_props: phase %r given but not in the scene's "
+                   "phases %s" % (ph, self.effects.phases))
+        _check(self.p_ref >= 0, "p_ref must be >= 0 Pa, got %r" % self.p_ref)
+        _check(self.chi > 0, "chi (repulsion strength, Eq. 15) must be > 0, "
+               "got %r" % self.chi)
+        _check(self.zeta > 0, "zeta (repulsion exponent, Eq. 15) must be > 0,"
+               " got %r" % self.zeta)
+        _check(0 < self.eps < 1, "eps (repulsion cut-off, Eq. 15) must be in "
+               "(0, 1), got %r" % self.eps)
+        _check(self.n_ref > 0, "n_ref (N_r of Eq. 8-10) must be > 0, got %r"
+               % self.n_ref)
+        for name in ('cfl', 'cfl_force', 'cfl_visc'):
+            val = getattr(self, name)
+            _check(0 < val <= 1, "%s must be in (0, 1], got %r" % (name, val))
+        _check(self.continuity_across in CONTINUITY_ACROSS,
+               "continuity_across must be one of %s, got %r"
+               % (', '.join(CONTINUITY_ACROSS),
+                  self.continuity_across))
+
+    def attributes_changed(self):
+        """Re-validate after ``configure(**kw)``; follow the declared phases."""
+        self.validate()
+        self.fluids = list(self.effects.phases)
+        self.solids = self.effects.solid_names
+
+    def c_eff(self, phase):
+        r"""Signal speed of a phase for the time step:
+        :math:`\sqrt{c^2 + 2 p_r/\rho_r}`."""
+        pp = self.phase_props[phase]
+        return sqrt(pp.c**2 + 2.0 * self.p_ref / pp.rho_ref)
+
+    # -- PySPH Scheme API ---------------------------------------------
+    def setup_properties(self, particles, clean=True):
+        """Add the scheme's properties and per-phase constants."""
+        names = [pa.name for pa in particles]
+        for ph in self.effects.phases:
+            _check(ph in names, "particle array %r of the declared phase is "
+                   "missing (arrays: %s)" % (ph, names))
+        for name in self.effects.solid_names:
+            _check(name in names, "particle array %r of the declared solid is"
+                   " missing (arrays: %s)" % (name, names))
+        for pa in particles:
+            if pa.name in self.effects.phases:
+                pp = self.phase_props[pa.name]
+                add_fluid_properties(pa)
+                consts = dict(c0=pp.c, c_eff=self.c_eff(pa.name),
+                              rho_ref=pp.rho_ref, p_ref=self.p_ref,
+                              alpha_av=pp.alpha_av, beta_av=pp.beta_av,
+                              phase_id=float(PHASES.index(pa.name)))
+                for key, val in consts.items():
+                    if key in pa.constants:
+                        pa.constants[key][0] = val
+                    else:
+                        pa.add_constant(key, val)
+                pa.p[:] = pp.c**2 * (pa.rho - pp.rho_ref) + self.p_ref
+            elif pa.name in self.effects.solids:
+                add_solid_properties(pa)
+                pa.pw0[:] = self.p_ref
+                pa.pw1[:] = self.p_ref
+            else:
+                raise ValueError("particle array %r is neither a declared "
+                                 "phase %s nor a declared solid %s"
+                                 % (pa.name, self.effects.phases,
+                                    self.effects.solid_names))
+
+    def get_equations(self):
+        fx = self.effects
+        fluids = list(fx.phases)
+        solids = fx.solid_names
+        g = fx.gravity or (0.0, 0.0, 0.0)
+
+        eos = [eq.StateEquation(dest=f, sources=None) for f in fluids]
+        groups = [Group(equations=eos, real=False)]
+
+        if solids:
+            wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
+                                         gx=g[0], gy=g[1], gz=g[2],
+                                         p_ref=self.p_ref)
+                    for s in solids for f in fluids]
+            groups.append(Group(equations=wall, real=False))
+
+        forces = []
+        for f in fluids:
+            others = [o for o in fluids if o != f]
+            if self.continuity_across == 'mass':
+                forces.append(eq.ContinuityEquation(dest=f, sources=fluids))
+            else:
+                forces.append(eq.ContinuityEquation(dest=f, sources=[f]))
+                if others:
+                    cls = (eq.ContinuityOtherPhase if self.continuity_across
+                           == 'volume' else eq.ContinuityOtherPhaseLighter)
+                    forces.append(cls(dest=f, sources=others))
+            if solids:
+                forces.append(eq.ContinuitySolid(dest=f, sources=solids))
+            forces.append(eq.MomentumPressure(dest=f, sources=fluids))
+            if solids:
+                forces.append(eq.MomentumPressureSolid(
+                    dest=f, sources=solids, slot=fx.slot(f)))
+            if fx.artificial_viscosity:
+                forces.append(eq.MonaghanArtificialViscosity(dest=f,
+                                                             sources=fluids))
+            if fx.viscosity:
+                forces.append(eq.PhysicalViscosity(dest=f, sources=fluids))
+                if solids:
+                    forces.append(eq.PhysicalViscositySolid(dest=f,
+                                                            sources=solids))
+            if fx.repulsion:
+                forces.append(eq.CloseParticleRepulsion(
+                    dest=f, sources=fluids, chi=self.chi, zeta=self.zeta,
+                    eps=self.eps, p_ref=self.p_ref, dim=self.dim))
+            if fx.gravity is not None:
+                forces.append(eq.Gravity(dest=f, sources=None, gx=g[0],
+                                         gy=g[1], gz=g[2]))
+            if fx.h_update != 'constant':
+                forces.append(eq.NeighbourCount(dest=f,
+                                                sources=fluids + solids))
+                cls = (eq.SmoothingLengthYangKong if fx.h_update == 'eq9'
+                       else eq.SmoothingLengthHernquistKatz)
+                forces.append(cls(dest=f, sources=None, n_ref=self.n_ref,
+                                  dim=self.dim))
+            forces.append(eq.TimeStepLimit(
+                dest=f, sources=None, c_acoustic=self.cfl,
+                c_force=self.cfl_force, c_visc=self.cfl_visc))
+        groups.append(Group(equations=forces, real=True))
+        return groups
+
+    def configure_solver(self, kernel=None, integrator_cls=None,
+                         extra_steppers=None, **kw):
+        from pysph.sph.integrator import PECIntegrator
+        from pysph.solver.solver import Solver
+        from .integrator import (FluidStep, FluidVariableHStep,
+                                 PrescribedMotionStep)
+        if kernel is None:
+            kernel = YangKongKernel(dim=self.dim)
+        step_cls = (FluidStep if self.effects.h_update == 'constant'
+                    else FluidVariableHStep)
+        steppers = {f: step_cls() for f in self.effects.phases}
+        for name, motion in self.effects.solids.items():
+            if motion == 'prescribed':
+                steppers[name] = PrescribedMotionStep()
+        if extra_steppers:
+            steppers.update(extra_steppers)
+        cls = integrator_cls if integrator_cls is not None else PECIntegrator
+        integrator = cls(**steppers)
+        kw.setdefault('adaptive_timestep', True)
+        self.solver = Solver(dim=self.dim, integrator=integrator,
+                             kernel=kernel, **kw)
+
+    def get_tools(self, app):
+        """Tools the scene needs: the Shepard filter if declared."""
+        tools = []
+        if self.effects.shepard_every > 0:
+            from .tools import ShepardReinitialisation
+            tools.append(ShepardReinitialisation(
+                app.particles, list(self.effects.phases), self.dim,
+                every=self.effects.shepard_every))
+        return tools

@@ -1,0 +1,18 @@
+from setuptools import setup, find_packages
+
+setup(
+    name='pysph_adaptive',
+    version='0.1.0',
+    description='Adaptive particle resolution for multiphase (liquid-gas) '
+                'SPH on PySPH, after Yang & Kong',
+    long_description=open('README.md').read() if __import__('os').path.exists('README.md') else '',
+    long_description_content_type='text/markdown',
+    packages=find_packages(include=['pysph_adaptive', 'pysph_adaptive.*']),
+    python_requires='>=3.9',
+    install_requires=[
+        'pysph==1.0b2', 'compyle>=0.9.1', 'cyarray>=1.2', 'numpy>=2,<3',
+        'Cython>=3', 'h5py', 'matplotlib', 'setuptools', 'mako',
+    ],
+    extras_require={'test': ['pytest']},
+    license='BSD-3-Clause',
+)
