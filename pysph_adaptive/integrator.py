@@ -1,34 +1,70 @@
-"""Integrator steps for the Yang & Kong scheme (PySPH ``PECIntegrator``)."""
-from pysph.sph.integrator_step import IntegratorStep, WCSPHStep
+"""Integrator steps for the Yang & Kong scheme (PySPH ``PECIntegrator``).
+
+Predict-evaluate-correct, one force evaluation per step:
+
+* predict to t + dt/2: u* = u0 + dt/2 a, x* = x0 + dt/2 u*, rho* = rho0 + dt/2 drho;
+* evaluate a, drho at the predicted state;
+* correct: u = u0 + dt a, x = x0 + dt (u0 + u)/2, rho = rho0 + dt drho.
+
+Positions move with the particle velocity (no XSPH), so no equation is
+needed for dx/dt.
+"""
+from pysph.sph.integrator_step import IntegratorStep
 
 
-class FluidStep(WCSPHStep):
-    """Predictor-corrector step for fluid particles at constant h.
+class FluidStep(IntegratorStep):
+    """Predictor-corrector step for fluid particles at constant h."""
 
-    Same as PySPH's ``WCSPHStep``: positions, velocities and densities
-    advance with the accelerations of the mid-point evaluation.
-    """
+    def initialize(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+                   d_w0, d_u, d_v, d_w, d_rho0, d_rho):
+        d_x0[d_idx] = d_x[d_idx]
+        d_y0[d_idx] = d_y[d_idx]
+        d_z0[d_idx] = d_z[d_idx]
+        d_u0[d_idx] = d_u[d_idx]
+        d_v0[d_idx] = d_v[d_idx]
+        d_w0[d_idx] = d_w[d_idx]
+        d_rho0[d_idx] = d_rho[d_idx]
 
+    def stage1(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av, d_aw, d_arho,
+               dt):
+        dtb2 = 0.5 * dt
+        d_u[d_idx] = d_u0[d_idx] + dtb2 * d_au[d_idx]
+        d_v[d_idx] = d_v0[d_idx] + dtb2 * d_av[d_idx]
+        d_w[d_idx] = d_w0[d_idx] + dtb2 * d_aw[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * d_u[d_idx]
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * d_v[d_idx]
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * d_w[d_idx]
+        d_rho[d_idx] = d_rho0[d_idx] + dtb2 * d_arho[d_idx]
 
-class FluidVariableHStep(WCSPHStep):
-    """Predictor-corrector step that also applies the Eq. (8)/(9) update.
-
-    The smoothing length computed during the step's evaluation
-    (``h_new``) becomes ``h`` at the end of the step, so h is updated every
-    time step as in Yang & Kong (Sec. 2).
-    """
-
-    def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z,
-               d_u0, d_v0, d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av,
-               d_aw, d_ax, d_ay, d_az, d_arho, d_h, d_h_new, dt):
+    def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av, d_aw, d_arho,
+               dt):
+        dtb2 = 0.5 * dt
         d_u[d_idx] = d_u0[d_idx] + dt * d_au[d_idx]
         d_v[d_idx] = d_v0[d_idx] + dt * d_av[d_idx]
         d_w[d_idx] = d_w0[d_idx] + dt * d_aw[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * (d_u0[d_idx] + d_u[d_idx])
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * (d_v0[d_idx] + d_v[d_idx])
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * (d_w0[d_idx] + d_w[d_idx])
+        d_rho[d_idx] = d_rho0[d_idx] + dt * d_arho[d_idx]
 
-        d_x[d_idx] = d_x0[d_idx] + dt * d_ax[d_idx]
-        d_y[d_idx] = d_y0[d_idx] + dt * d_ay[d_idx]
-        d_z[d_idx] = d_z0[d_idx] + dt * d_az[d_idx]
 
+class FluidVariableHStep(FluidStep):
+    """:class:`FluidStep` that also applies the Eq. (8)/(9) update: the
+    ``h_new`` computed during the step's evaluation becomes ``h`` at the end
+    of the step, so h is updated every time step (Yang & Kong, Sec. 2)."""
+
+    def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av, d_aw, d_arho,
+               d_h, d_h_new, dt):
+        dtb2 = 0.5 * dt
+        d_u[d_idx] = d_u0[d_idx] + dt * d_au[d_idx]
+        d_v[d_idx] = d_v0[d_idx] + dt * d_av[d_idx]
+        d_w[d_idx] = d_w0[d_idx] + dt * d_aw[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * (d_u0[d_idx] + d_u[d_idx])
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * (d_v0[d_idx] + d_v[d_idx])
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * (d_w0[d_idx] + d_w[d_idx])
         d_rho[d_idx] = d_rho0[d_idx] + dt * d_arho[d_idx]
         d_h[d_idx] = d_h_new[d_idx]
 

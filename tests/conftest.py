@@ -1,0 +1,21 @@
+import os
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+EXAMPLES = os.path.join(ROOT, 'examples')
+if EXAMPLES not in sys.path:
+    sys.path.insert(0, EXAMPLES)
+
+
+def run_app(app, tmp_path, *args):
+    """Run an Application quietly in tmp_path; return the app."""
+    argv = ['-d', str(tmp_path), '-q'] + [str(a) for a in args]
+    app.run(argv)
+    return app
+
+
+@pytest.fixture
+def run():
+    return run_app

@@ -1,0 +1,96 @@
+"""Compiled runs at tiny sizes: hydrostatics, conservation, the wet-film scene."""
+import numpy as np
+from pysph.solver.utils import get_files, load
+
+from pysph_adaptive.testing import BoxScene
+
+# p_ref = 200 Pa = 0.043 rho_g c_g^2.  With p_ref = 1e3 Pa (0.22 rho_g c_g^2)
+# the gas develops a growing spurious current (0.34 m/s after 800 steps).
+TANK = ['--liquid-fraction', '0.5', '--gravity', '9.81', '--c-liquid', '20',
+        '--c-gas', '60', '--p-ref', '200', '--nx', '16', '--ny', '16']
+
+
+def test_two_layer_hydrostatic_tank(run, tmp_path):
+    """Liquid under gas (1000 : 1.29) in a closed tank under gravity.
+
+    Stated tolerances (16 x 16 particles, c_l = 20 m/s, so the acoustic
+    period is 0.8 ms and the run covers about 5 periods):
+    * max liquid speed < 2 % of sqrt(g H) = 0.56 m/s (measured 0.006);
+    * max gas speed < 40 % of sqrt(g H) at any output (measured 0.18 m/s,
+      a start-up transient in which the gas column moves as a whole) and
+      < 10 % over the last 200 steps (measured 0.048 m/s);
+    * time-mean hydrostatic slope dp/dy within 5 % of -rho_l g; each
+      snapshot within 25 % (measured 0.92-1.13 with output every 150 steps,
+      the acoustic oscillation of the start-up);
+    * mass per phase exact.
+    """
+    # Given a tank at rest with hydrostatic initial density
+    app = run(BoxScene(fname='tank'), tmp_path, *TANK, '--max-steps', 800,
+              '--pfreq', 50)
+    files = get_files(str(tmp_path), 'tank')
+    first = load(files[0])['arrays']
+    slopes = []
+    H = 16 * 2e-3
+    for f in files[1:]:
+        arrays = load(f)['arrays']
+        liq, gas = arrays['liquid'], arrays['gas']
+        inner = (liq.x > 2e-3) & (liq.x < H - 2e-3)
+        slope = np.polyfit(liq.y[inner], liq.p[inner], 1)[0] / (-1000 * 9.81)
+        slopes.append(slope)
+        # Then
+        assert abs(slope - 1) < 0.25, (f, slope)
+        vmax = np.sqrt(9.81 * H)
+        assert np.hypot(liq.u, liq.v).max() < 0.02 * vmax
+        gas_speed = np.hypot(gas.u, gas.v).max()
+        assert gas_speed < 0.4 * vmax
+        if load(f)['solver_data']['count'] >= 600:
+            assert gas_speed < 0.1 * vmax, (f, gas_speed)
+        for name in ('liquid', 'gas'):
+            assert arrays[name].m.sum() == first[name].m.sum()
+            assert np.all(np.isfinite(arrays[name].rho))
+    assert abs(np.mean(slopes) - 1) < 0.05, slopes
+    assert app.solver.count == 800
+
+
+def test_total_momentum_conserved_periodic(run, tmp_path):
+    """Antisymmetric pair forces: with gravity off and periodic boundaries
+    the total momentum of both phases together stays at its initial value to
+    round-off (relative to sum m|u|), through pressure, both viscosities,
+    repulsion, variable h and Shepard re-initialisation."""
+    app = run(BoxScene(fname='mom'), tmp_path, '--periodic', '--shake', '0.3',
+              '--c-liquid', '20', '--c-gas', '60', '--p-ref', '200',
+              '--nx', '12', '--ny', '12', '--max-steps', 200, '--pfreq', 40,
+              '--shepard-every', 20)
+    files = get_files(str(tmp_path), 'mom')
+    ref = None
+    for f in files:
+        arrays = load(f)['arrays']
+        mom = sum(np.array([(pa.m * pa.u).sum(), (pa.m * pa.v).sum()])
+                  for pa in arrays.values())
+        scale = sum((pa.m * np.hypot(pa.u, pa.v)).sum()
+                    for pa in arrays.values())
+        if ref is None:
+            ref = mom
+        assert np.all(np.abs(mom - ref) < 1e-12 * scale), (f, mom, ref)
+    assert app.solver.count == 200
+
+
+def test_wet_film_scene_runs_and_loads(run, tmp_path):
+    """The wet-film scene at Level 0 for a few steps: output loads, no NaN,
+    mass per phase unchanged, PNG written."""
+    from drop_impact_wet import DropImpactWet
+    app = run(DropImpactWet(fname='drop_impact_wet'), tmp_path, '--max-steps', 30, '--pfreq', 10)
+    app.post_process(app.info_filename)
+    files = get_files(str(tmp_path), 'drop_impact_wet')
+    assert len(files) >= 3
+    first = load(files[0])['arrays']
+    last = load(files[-1])['arrays']
+    assert set(last) == {'liquid', 'gas', 'wall'}
+    for name in ('liquid', 'gas'):
+        for prop in ('x', 'y', 'u', 'v', 'rho', 'p', 'h'):
+            assert np.all(np.isfinite(getattr(last[name], prop)))
+        assert last[name].m.sum() == first[name].m.sum()
+    # the drop moves down, the film stays
+    drop = first['liquid'].v < 0
+    assert drop.sum() > 0
+    assert (tmp_path / 'drop_impact_wet.png').exists()

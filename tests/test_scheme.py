@@ -1,0 +1,113 @@
+"""Scene declarations compile only what is declared; bad input is rejected."""
+import pytest
+
+from pysph_adaptive import equations as eq
+from pysph_adaptive.scene import SceneEffects, default_gas, default_liquid
+from pysph_adaptive.scheme import YangKongScheme
+
+
+def all_equations(scheme):
+    return [e for g in scheme.get_equations() for e in g.equations]
+
+
+def make_scheme(**effects):
+    fx = SceneEffects(**effects)
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    props = {k: v for k, v in props.items() if k in fx.phases}
+    return YangKongScheme(effects=fx, phase_props=props, dim=2)
+
+
+def test_liquid_only_scene_has_no_gas_equations():
+    # Given a liquid-only scene with a wall
+    scheme = make_scheme(phases=('liquid',), solids={'wall': 'fixed'})
+    # When the groups are assembled
+    eqs = all_equations(scheme)
+    # Then no equation mentions the gas, as destination or source
+    for e in eqs:
+        assert e.dest != 'gas'
+        assert 'gas' not in (e.sources or [])
+    assert not any(isinstance(e, eq.ContinuityOtherPhaseLighter) for e in eqs)
+    # and the two-phase scene does have them
+    two = all_equations(make_scheme(solids={'wall': 'fixed'}))
+    assert any(e.dest == 'gas' for e in two)
+    assert any(isinstance(e, eq.ContinuityOtherPhaseLighter) for e in two)
+
+
+@pytest.mark.parametrize('effect, value, cls', [
+    ('viscosity', False, eq.PhysicalViscosity),
+    ('artificial_viscosity', False, eq.MonaghanArtificialViscosity),
+    ('repulsion', False, eq.CloseParticleRepulsion),
+    ('gravity', None, eq.Gravity),
+    ('h_update', 'constant', eq.NeighbourCount),
+])
+def test_switching_an_effect_off_removes_its_equation(effect, value, cls):
+    on = dict(gravity=(0, -9.81, 0), solids={'wall': 'fixed'})
+    assert any(isinstance(e, cls) for e in all_equations(make_scheme(**on)))
+    off = dict(on, **{effect: value})
+    assert not any(isinstance(e, cls) for e in all_equations(make_scheme(**off)))
+
+
+def test_no_solids_no_wall_equations():
+    eqs = all_equations(make_scheme())
+    for cls in (eq.SolidWallPressure, eq.MomentumPressureSolid,
+                eq.ContinuitySolid, eq.PhysicalViscositySolid):
+        assert not any(isinstance(e, cls) for e in eqs)
+
+
+def test_h_update_choice_selects_equation():
+    e9 = all_equations(make_scheme(h_update='eq9'))
+    e8 = all_equations(make_scheme(h_update='eq8'))
+    assert any(isinstance(e, eq.SmoothingLengthYangKong) for e in e9)
+    assert not any(isinstance(e, eq.SmoothingLengthHernquistKatz) for e in e9)
+    assert any(isinstance(e, eq.SmoothingLengthHernquistKatz) for e in e8)
+
+
+@pytest.mark.parametrize('kw, match', [
+    (dict(phases=('liquid', 'oil')), "unknown phase 'oil'"),
+    (dict(phases=()), 'phases'),
+    (dict(h_update='eq10'), 'h_update'),
+    (dict(shepard_every=-1), 'shepard_every'),
+    (dict(solids={'wall': 'floating'}), "motion 'floating'"),
+    (dict(phases=('liquid',), adaptive={'gas': {}}), "adaptive: phase 'gas'"),
+    (dict(gravity=(0, -9.81)), 'gravity'),
+])
+def test_inconsistent_declarations_raise(kw, match):
+    with pytest.raises(ValueError, match=match):
+        SceneEffects(**kw)
+
+
+def test_unknown_effect_name_raises():
+    with pytest.raises(ValueError, match="unknown effect 'surface_tension'"):
+        SceneEffects.from_dict(phases=('liquid',), surface_tension=True)
+
+
+@pytest.mark.parametrize('kw, match', [
+    (dict(p_ref=-1.0), 'p_ref'),
+    (dict(chi=0.0), 'chi'),
+    (dict(eps=1.0), 'eps'),
+    (dict(zeta=-2.0), 'zeta'),
+    (dict(n_ref=0.0), 'n_ref'),
+    (dict(cfl=1.5), 'cfl'),
+    (dict(continuity_across='both'), 'continuity_across'),
+])
+def test_bad_scheme_parameters_raise(kw, match):
+    fx = SceneEffects()
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    with pytest.raises(ValueError, match=match):
+        YangKongScheme(effects=fx, phase_props=props, **kw)
+
+
+@pytest.mark.parametrize('field, value', [
+    ('rho_ref', -1.0), ('c', 0.0), ('mu', -1e-3), ('alpha_av', -1.0)])
+def test_bad_phase_properties_raise(field, value):
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    setattr(props['gas'], field, value)
+    with pytest.raises(ValueError, match='gas: .*%s' % field.split('_')[0]):
+        YangKongScheme(effects=SceneEffects(), phase_props=props)
+
+
+def test_phase_props_for_absent_phase_raise():
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    with pytest.raises(ValueError, match="phase 'gas' given but not"):
+        YangKongScheme(effects=SceneEffects(phases=('liquid',)),
+                       phase_props=props)
