@@ -1,4 +1,4 @@
-"""Drop impact on a wet surface (Yang & Kong Sec. 4.1); quick default: Level 0, t = 0.3 ms, about 1 min on 2 cores with --openmp.
+"""Drop impact on a wet surface (Yang & Kong Sec. 4.1); quick default: Level 0, t = 0.15 ms (impact at 0.1 ms), about 1 min on 2 cores with --openmp.
 
 A water drop (D = 1 mm) hits a film of depth D/4 at U0 = 5 m/s in air
 (1000 : 1.29 kg/m^3, 1e-3 / 2e-5 Pa s).  Domain 20D x 10D, periodic left and
@@ -9,6 +9,11 @@ Run::
 
     python examples/drop_impact_wet.py --openmp                  # quick
     python examples/drop_impact_wet.py --openmp --level 1 --tf 2e-3
+
+Known limit: at Level 0 the film is a single particle row; gas squeezes
+through it after the impact and the run diverges at about t = 0.2 ms
+(measured with the default c_l = 100, c_g = 300 m/s, p_r = 1e4 Pa).  The
+quick default therefore stops at 0.15 ms.
 
 Output: PySPH files (``pysph view``, ``pysph dump_vtk``) and
 ``drop_impact_wet.png`` (particles by phase at the last time) in the output
@@ -57,7 +62,7 @@ def drop_impact_geometry(dx, width=WIDTH, height=HEIGHT, film=FILM, gap=GAP,
 
 
 class DropImpactWet(TwoPhaseApplication):
-    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.3e-3)
+    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.15e-3)
 
     def add_scene_options(self, group):
         group.add_argument('--level', type=int, default=0, dest='level',

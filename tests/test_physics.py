@@ -94,3 +94,20 @@ def test_wet_film_scene_runs_and_loads(run, tmp_path):
     drop = first['liquid'].v < 0
     assert drop.sum() > 0
     assert (tmp_path / 'drop_impact_wet.png').exists()
+
+
+def test_openmp_run_matches_serial(run, tmp_path):
+    """The same 30 steps with --openmp give the same particles as serial
+    (to 1e-9 of the spacing; summation order may differ between threads)."""
+    args = ['--periodic', '--shake', '0.3', '--c-liquid', '20', '--c-gas',
+            '60', '--p-ref', '200', '--nx', '12', '--ny', '12',
+            '--max-steps', 30, '--pfreq', 30]
+    run(BoxScene(fname='serial'), tmp_path / 's', *args)
+    run(BoxScene(fname='omp'), tmp_path / 'o', *args, '--openmp')
+    a = load(get_files(str(tmp_path / 's'), 'serial')[-1])['arrays']
+    b = load(get_files(str(tmp_path / 'o'), 'omp')[-1])['arrays']
+    for name in ('liquid', 'gas'):
+        ia = np.argsort(a[name].uid)
+        ib = np.argsort(b[name].uid)
+        assert np.abs(a[name].x[ia] - b[name].x[ib]).max() < 1e-9 * 2e-3
+        assert np.abs(a[name].v[ia] - b[name].v[ib]).max() < 1e-9
