@@ -19,7 +19,7 @@ import numpy as np
 from pysph.solver.application import Application
 from pysph.sph.scheme import add_bool_argument
 
-from .scene import H_UPDATES, PHASES, PhaseProperties, default_gas, default_liquid
+from .scene import H_UPDATES, default_gas, default_liquid
 from .scheme import CONTINUITY_ACROSS, YangKongScheme
 from .scene import SceneEffects
 

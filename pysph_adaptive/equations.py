@@ -67,9 +67,10 @@ class ContinuityOtherPhase(Equation):
     Across a 1000 : 1.29 interface Eq. (11) with :math:`m_j` would give a gas
     particle the density rate of the liquid (775 times too large); weighting
     by the neighbour's volume :math:`m_j/\rho_j` keeps the rate of each
-    phase in its own density scale.  This is the only place where the scheme
-    departs from the paper's written equations; the paper's form is
-    available with ``continuity_across='mass'`` in the scheme.
+    phase in its own density scale.  Selected with
+    ``continuity_across='volume'``; the default is
+    :class:`ContinuityOtherPhaseLighter`, and the paper's literal form is
+    ``continuity_across='mass'`` (see ``docs/parameters.md``).
     """
 
     def initialize(self, d_idx, d_arho):

@@ -20,7 +20,7 @@ def test_two_layer_hydrostatic_tank(run, tmp_path):
       a start-up transient in which the gas column moves as a whole) and
       < 10 % over the last 200 steps (measured 0.048 m/s);
     * time-mean hydrostatic slope dp/dy within 5 % of -rho_l g; each
-      snapshot within 25 % (measured 0.92-1.13 with output every 150 steps,
+      snapshot within 25 % (measured 0.81-1.13 with output every 50 steps,
       the acoustic oscillation of the start-up);
     * mass per phase exact.
     """
