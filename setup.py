@@ -11,7 +11,7 @@ setup(
     python_requires='>=3.9',
     install_requires=[
         'pysph==1.0b2', 'compyle>=0.9.1', 'cyarray>=1.2', 'numpy>=2,<3',
-        'Cython>=3', 'h5py', 'matplotlib', 'setuptools', 'mako',
+        'Cython>=3', 'h5py', 'scipy', 'matplotlib', 'setuptools', 'mako',
     ],
     extras_require={'test': ['pytest']},
     license='BSD-3-Clause',

@@ -61,15 +61,42 @@ def drop_impact_geometry(dx, width=WIDTH, height=HEIGHT, film=FILM, gap=GAP,
             (xw, yw))
 
 
+def liquid_region(pts, width=WIDTH, film=FILM, gap=GAP, diameter=D):
+    """True for points (n, 2) in the film or the drop."""
+    xc, yc = 0.5 * width, film + gap + 0.5 * diameter
+    x, y = pts[:, 0], pts[:, 1]
+    return (y < film) | ((x - xc)**2 + (y - yc)**2 < (0.5 * diameter)**2)
+
+
+def adaptive_gas_points(liquid_xy, spec, width=WIDTH, height=HEIGHT):
+    """Gas points at their band spacing around the liquid (Sec. 3.1)."""
+    from pysph_adaptive.adaptivity import Box, adaptive_lattice
+    box = Box(2, lo=(0.0, 0.0), hi=(width, height), periodic=(True, False))
+    return adaptive_lattice((0.0, 0.0), (width, height),
+                            lambda p: ~liquid_region(p, width), liquid_xy,
+                            spec, box)
+
+
 class DropImpactWet(TwoPhaseApplication):
-    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.15e-3)
+    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.15e-3,
+                    adaptive=True, cr_gas=1.2, cr_liquid=1.0, level=1,
+                    coarsest_level=0)
 
     def add_scene_options(self, group):
-        group.add_argument('--level', type=int, default=0, dest='level',
-                           help='Uniform resolution level of Table 1, 0-3 '
-                           '(0.2/0.1/0.05/0.025 mm; default %(default)s).')
+        d = self.defaults
+        group.add_argument('--level', type=int, default=d['level'],
+                           dest='level',
+                           help='Finest resolution level of Table 1, 0-3 '
+                           '(0.2/0.1/0.05/0.025 mm): the uniform spacing, or '
+                           'the liquid and interface spacing when adaptive '
+                           '(default %(default)s).')
+        group.add_argument('--coarsest-level', type=int,
+                           default=d['coarsest_level'], dest='coarsest_level',
+                           help='Coarsest level of the adaptive gas, '
+                           '<= --level (default %(default)s).')
         group.add_argument('--dx', type=float, default=None, dest='dx',
-                           help='Particle spacing in m (overrides --level).')
+                           help='Finest particle spacing in m (overrides '
+                           '--level).')
         group.add_argument('--U0', type=float, default=U0, dest='U0',
                            help='Impact speed, m/s (default %(default)s).')
         group.add_argument('--no-gas', action='store_true', dest='no_gas',
@@ -90,13 +117,21 @@ class DropImpactWet(TwoPhaseApplication):
                 raise ValueError('dx must be <= %g m to resolve the film, '
                                  'got %r' % (FILM / 2, o.dx))
             self.dx = o.dx
+        if o.coarsest_level not in LEVEL_SPACING:
+            raise ValueError('coarsest-level must be one of 0, 1, 2, 3 '
+                             '(Table 1), got %r' % o.coarsest_level)
+        self.dx_max = max(LEVEL_SPACING[o.coarsest_level], self.dx)
         if not o.U0 >= 0:
             raise ValueError('U0 (impact speed) must be >= 0 m/s, got %r'
                              % o.U0)
 
     def scene_effects(self):
         phases = ('liquid',) if self.options.no_gas else ('liquid', 'gas')
+        adaptive = {}
+        if 'gas' in phases:
+            adaptive = self.adaptive_specs({'gas': (self.dx, self.dx_max)})
         return SceneEffects(
+            adaptive=adaptive,
             phases=phases, gravity=(0.0, -9.81, 0.0), viscosity=self.options.viscosity,
             artificial_viscosity=True, repulsion=self.options.repulsion,
             shepard_every=self.options.shepard_every,
@@ -117,8 +152,15 @@ class DropImpactWet(TwoPhaseApplication):
         liquid = make_fluid('liquid', xl, yl, dx, props['liquid'])
         liquid.v[in_drop] = -self.options.U0
         arrays = [liquid]
+        self.n_reference = {'liquid': len(xl), 'gas': len(xg)}
         if 'gas' in self.effects.phases:
-            arrays.append(make_fluid('gas', xg, yg, dx, props['gas'],
+            spec = self.effects.adaptive.get('gas')
+            dsg = dx
+            if spec is not None:
+                pts, dsg = adaptive_gas_points(np.column_stack([xl, yl]),
+                                               spec)
+                xg, yg = pts[:, 0], pts[:, 1]
+            arrays.append(make_fluid('gas', xg, yg, dsg, props['gas'],
                                      uid_start=len(xl)))
         arrays.append(make_solid('wall', xw, yw, dx))
         self.scheme.setup_properties(arrays)

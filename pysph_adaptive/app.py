@@ -83,6 +83,36 @@ class TwoPhaseApplication(Application):
         group.add_argument('--cfl-acoustic', type=float, default=0.25,
                            dest='cfl_acoustic', help='Safety factor of the '
                            'acoustic time-step limit, (0, 1].')
+        add_bool_argument(group, 'adaptive', dest='adaptive',
+                          help='Adaptive resolution (Sec. 3) in the phases '
+                          'the scene adapts.',
+                          default=d.get('adaptive', False))
+        group.add_argument('--cr-gas', type=float,
+                           default=d.get('cr_gas', 1.1), dest='cr_gas',
+                           help='Adaptive number C_r of the gas, Eq. (19), '
+                           '[1, 1.2]; 1 = uniform (default %(default)s).')
+        group.add_argument('--cr-liquid', type=float,
+                           default=d.get('cr_liquid', 1.0), dest='cr_liquid',
+                           help='Adaptive number C_r of the liquid, [1, 1.2];'
+                           ' 1 = uniform (default %(default)s).')
+        group.add_argument('--gamma-s', type=float, default=1.5,
+                           dest='gamma_s', help='Split threshold gamma_s, '
+                           'Eq. (21), > 1 and > 2 gamma_m.')
+        group.add_argument('--gamma-m', type=float, default=0.7,
+                           dest='gamma_m', help='Merge threshold gamma_m, '
+                           'Eq. (22), in (0, 1).')
+        group.add_argument('--split-lambda', type=float, default=0.6,
+                           dest='split_lambda', help='Child separation '
+                           'lambda, Eq. (29), in [0.5, 0.7].')
+        group.add_argument('--band-k', type=float, default=3.0,
+                           dest='band_k', help='Band width K (in band '
+                           'spacings), > 0 (default: kernel support 2h).')
+        group.add_argument('--band-every', type=int, default=200,
+                           dest='band_every', help='Steps between '
+                           'reference-spacing refreshes (paper: 200).')
+        group.add_argument('--adapt-every', type=int, default=1,
+                           dest='adapt_every', help='Steps between '
+                           'split/merge passes (default 1).')
         add_bool_argument(group, 'repulsion', dest='repulsion',
                           help='Use the repulsion of Eq. (15).', default=True)
         add_bool_argument(group, 'viscosity', dest='viscosity',
@@ -104,12 +134,49 @@ class TwoPhaseApplication(Application):
                 effects=self.effects, phase_props=self.phase_props,
                 p_ref=o.p_ref, chi=o.chi, zeta=o.zeta, eps=o.rep_eps,
                 n_ref=o.n_ref, cfl=o.cfl_acoustic,
-                continuity_across=o.continuity_across)
+                continuity_across=o.continuity_across,
+                band_every=o.band_every, adapt_every=o.adapt_every)
         except ValueError as exc:
             self._fail(str(exc))
 
     def consume_scene_options(self):
         """Read and validate scene-specific options (raise ValueError)."""
+
+    def adaptive_specs(self, ranges):
+        """Adaptivity per phase from the options.
+
+        ``ranges`` maps each phase the scene may adapt to its
+        ``(ds_min, ds_max)``.  A phase adapts if ``--adaptive`` is on and its
+        ``--cr-<phase>`` is above 1; returns ``{phase: AdaptivePhase}``.
+        """
+        from .adaptivity import AdaptivePhase
+        o = self.options
+        for ph in ('gas', 'liquid'):
+            cr = getattr(o, 'cr_' + ph)
+            if not 1.0 <= cr <= 1.2:
+                raise ValueError('cr-%s (adaptive number C_r, Eq. 19) must '
+                                 'be in [1, 1.2], got %r' % (ph, cr))
+        specs = {}
+        if not o.adaptive:
+            return specs
+        for ph, (ds_min, ds_max) in ranges.items():
+            cr = getattr(o, 'cr_' + ph)
+            if cr <= 1.0:
+                continue
+            specs[ph] = AdaptivePhase(
+                ds_min=ds_min, ds_max=ds_max, cr=cr, gamma_s=o.gamma_s,
+                gamma_m=o.gamma_m, lam=o.split_lambda,
+                band_k=o.band_k).validate(ph)
+        return specs
+
+    def adaptivity_tool(self):
+        """The :class:`~pysph_adaptive.adaptivity.AdaptiveResolution` tool
+        of the run, or ``None``."""
+        from .adaptivity import AdaptiveResolution
+        for tool in self.tools:
+            if isinstance(tool, AdaptiveResolution):
+                return tool
+        return None
 
     def _fail(self, msg):
         """Stop with a clear one-line message, before any compile."""
@@ -145,10 +212,17 @@ class TwoPhaseApplication(Application):
         self.wall_time = time.perf_counter() - t0
         counts = {pa.name: pa.get_number_of_particles(real=True)
                   for pa in self.particles}
+        extra = ''
+        tool = self.adaptivity_tool()
+        if tool is not None:
+            tool.record(self.solver.t, self.solver.count)
+            tool.write()
+            extra = (', %d splits, %d merges, adaptivity %.1f%% of the stepping time'
+                     % (tool.n_split, tool.n_merge, 100.0 * tool.share))
         print('pysph_adaptive: %s done: t = %.4g s, %d steps, particles %s, '
-              'wall time %.1f s' % (self.__class__.__name__, self.solver.t,
-                                    self.solver.count, counts,
-                                    self.wall_time))
+              'wall time %.1f s%s' % (self.__class__.__name__, self.solver.t,
+                                      self.solver.count, counts,
+                                      self.wall_time, extra))
 
 
 def phase_colours():

@@ -99,8 +99,9 @@ class SceneEffects:
         Solid arrays by name, each ``'fixed'`` or ``'prescribed'`` (moves
         with its own velocity, e.g. the dam-break gate).
     adaptive : dict
-        Phases whose resolution adapts (filled by the adaptivity module);
-        each must be one of ``phases``.
+        :class:`~pysph_adaptive.adaptivity.AdaptivePhase` per phase whose
+        resolution adapts; each must be one of ``phases``, and both phases
+        must be present (the resolution follows their interface).
     """
     phases: tuple = ('liquid', 'gas')
     gravity: tuple = None
@@ -152,10 +153,18 @@ class SceneEffects:
             _check(motion in SOLID_MOTIONS,
                    "solids: motion %r of %r not one of %s"
                    % (motion, name, ', '.join(SOLID_MOTIONS)))
-        for ph in self.adaptive:
+        for ph, spec in self.adaptive.items():
             _check(ph in self.phases,
                    "adaptive: phase %r adapts but is not present in phases %s"
                    % (ph, self.phases))
+            _check(hasattr(spec, 'validate') and hasattr(spec, 'spacings'),
+                   "adaptive[%r] must be an AdaptivePhase, got %r"
+                   % (ph, spec))
+            spec.validate(ph)
+        if self.adaptive:
+            _check(len(self.phases) == 2, "adaptive: resolution follows the"
+                   " liquid-gas interface, so both phases must be present; "
+                   "phases are %s" % (self.phases,))
 
     @property
     def solid_names(self):

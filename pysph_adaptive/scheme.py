@@ -22,12 +22,13 @@ CONTINUITY_ACROSS = ('lighter', 'volume', 'mass')
 #: Per-particle properties of a fluid array (besides PySPH's defaults).
 FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
                'u0', 'v0', 'w0', 'rho0', 'mu', 'mumax', 'nnbr', 'hsum',
-               'h_new', 'dt_adapt', 'rhotmp', 'vwsum')
+               'h_new', 'dt_adapt', 'rhotmp', 'vwsum', 'ds_ref',
+               'split_axis')
 #: Per-particle properties of a solid array.
 SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
                'x0', 'y0', 'z0')
 FLUID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h', 'mu',
-                'uid', 'pid', 'gid', 'tag']
+                'ds_ref', 'split_axis', 'uid', 'pid', 'gid', 'tag']
 SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'h', 'V', 'pw0', 'pw1', 'pid',
                 'gid', 'tag']
 
@@ -73,6 +74,7 @@ def make_fluid(name, x, y, dx, props, hdx=1.5, z=None, u=0.0, v=0.0,
         h=hdx * dx, rho=np.full(n, props.rho_ref))
     add_fluid_properties(pa)
     pa.mu[:] = props.mu
+    pa.ds_ref[:] = dx
     pa.uid[:] = np.arange(uid_start, uid_start + n)
     return pa
 
@@ -121,6 +123,9 @@ class YangKongScheme(Scheme):
         Reference neighbour number :math:`N_r` of Eqs. (8)-(10) (28 in 2D).
     cfl, cfl_force, cfl_visc : float
         Safety factors of the acoustic, force and viscous time-step limits.
+    band_every, adapt_every : int
+        Steps between reference-spacing refreshes (paper: 200) and between
+        split/merge passes (default 1) when a phase adapts.
     continuity_across : str
         ``'volume'`` (default; see :class:`~pysph_adaptive.equations.ContinuityOtherPhase`)
         or ``'mass'`` (Eq. (11) literally, with :math:`m_j` of the other phase).
@@ -128,7 +133,8 @@ class YangKongScheme(Scheme):
 
     def __init__(self, effects, phase_props, dim=2, p_ref=1.0e4, chi=0.05,
                  zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
-                 cfl_visc=0.125, continuity_across='lighter'):
+                 cfl_visc=0.125, continuity_across='lighter',
+                 band_every=200, adapt_every=1):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
@@ -143,6 +149,8 @@ class YangKongScheme(Scheme):
         self.cfl_force = cfl_force
         self.cfl_visc = cfl_visc
         self.continuity_across = continuity_across
+        self.band_every = band_every
+        self.adapt_every = adapt_every
         self.validate()
         super(YangKongScheme, self).__init__(
             fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
@@ -175,6 +183,10 @@ class YangKongScheme(Scheme):
         for name in ('cfl', 'cfl_force', 'cfl_visc'):
             val = getattr(self, name)
             _check(0 < val <= 1, "%s must be in (0, 1], got %r" % (name, val))
+        for name in ('band_every', 'adapt_every'):
+            val = getattr(self, name)
+            _check(int(val) == val and val >= 1, "%s must be an integer >= 1"
+                   " (steps), got %r" % (name, val))
         _check(self.continuity_across in CONTINUITY_ACROSS,
                "continuity_across must be one of %s, got %r"
                % (', '.join(CONTINUITY_ACROSS),
@@ -310,8 +322,18 @@ class YangKongScheme(Scheme):
                              kernel=kernel, **kw)
 
     def get_tools(self, app):
-        """Tools the scene needs: the Shepard filter if declared."""
+        """Tools the scene needs: adaptive resolution (if a phase adapts),
+        then the Shepard filter (if declared)."""
         tools = []
+        if self.effects.adaptive:
+            from .adaptivity import AdaptiveResolution, Box
+            tools.append(AdaptiveResolution(
+                app, self.effects.adaptive,
+                rho_ref={ph: pp.rho_ref for ph, pp in
+                         self.phase_props.items()},
+                dim=self.dim, box=Box.from_domain(app.domain, self.dim),
+                band_every=self.band_every, adapt_every=self.adapt_every,
+                n_reference=getattr(app, 'n_reference', None)))
         if self.effects.shepard_every > 0:
             from .tools import ShepardReinitialisation
             tools.append(ShepardReinitialisation(
