@@ -24,7 +24,8 @@ import os
 import numpy as np
 from pysph.base.nnps import DomainManager
 
-from pysph_adaptive.app import TwoPhaseApplication, plot_phases
+from pysph_adaptive.app import (TwoPhaseApplication, plot_phases,
+                                plot_relative_number, plot_spacing)
 from pysph_adaptive.scene import SceneEffects
 from pysph_adaptive.scheme import make_fluid, make_solid
 
@@ -166,6 +167,13 @@ class DropImpactWet(TwoPhaseApplication):
         self.scheme.setup_properties(arrays)
         return arrays
 
+    def reference_speed(self):
+        return max(self.options.U0, 1.0)
+
+    def fluid_bounds(self):
+        # Periodic in x; the bottom wall is at y = 0, the mirror at 10 D.
+        return ((-np.inf, 0.0), (np.inf, HEIGHT))
+
     def create_domain(self):
         return DomainManager(xmin=0.0, xmax=WIDTH, ymin=-1.0, ymax=HEIGHT,
                              periodic_in_x=True, mirror_in_y=True)
@@ -182,6 +190,19 @@ class DropImpactWet(TwoPhaseApplication):
                     title='Drop impact on a wet surface, t = %.3f ms, '
                     'dx = %.3g mm' % (t * 1e3, self.dx * 1e3))
         print('pysph_adaptive: wrote', fname)
+        rho_ref = {ph: pp.rho_ref for ph, pp in self.phase_props.items()}
+        fname = os.path.join(self.output_dir, 'drop_impact_wet_spacing.png')
+        plot_spacing(fname, data['arrays'], rho_ref,
+                     title='Particle spacing, t = %.3f ms' % (t * 1e3))
+        print('pysph_adaptive: wrote', fname)
+        res = os.path.join(self.output_dir, 'results.npz')
+        if os.path.exists(res):
+            series = dict(np.load(res))
+            fname = os.path.join(self.output_dir, 'drop_impact_wet_RN.png')
+            plot_relative_number(fname, series, title='Relative particle '
+                                 'number vs uniform Level %d'
+                                 % self.options.level)
+            print('pysph_adaptive: wrote', fname)
 
 
 if __name__ == '__main__':

@@ -474,6 +474,7 @@ class AdaptiveResolution(Tool):
         self._loop_start = None
         self._loop_last = None
         self.events_last = 0
+        self.event_history = []
         self.records = []
         uids = [pa.uid for pa in self.arrays.values() if len(pa.uid)]
         self.next_uid = int(max(u.max() for u in uids)) + 1 if uids else 0
@@ -604,6 +605,7 @@ class AdaptiveResolution(Tool):
             if events:
                 self.rebuild_nnps()
         self.events_last = events
+        self.event_history.append((step, events))
         self._loop_last = time.perf_counter()
         self.tool_time += self._loop_last - t0
         every = self.record_every or getattr(solver, 'pfreq', 100)

@@ -20,8 +20,12 @@ from pysph.solver.application import Application
 from pysph.sph.scheme import add_bool_argument
 
 from .scene import H_UPDATES, default_gas, default_liquid
-from .scheme import CONTINUITY_ACROSS, YangKongScheme
+from .scheme import CONTINUITY_ACROSS, NEIGHBOUR_COUNTS, YangKongScheme
 from .scene import SceneEffects
+
+
+#: Default monitor speed limit, in multiples of a scene's reference speed.
+SPEED_FACTOR = 20
 
 
 class TwoPhaseApplication(Application):
@@ -80,6 +84,15 @@ class TwoPhaseApplication(Application):
                            default='lighter', dest='continuity_across',
                            help='Continuity form for liquid-gas pairs '
                            '(default %(default)s).')
+        group.add_argument('--interface-eps', type=float,
+                           default=d.get('interface_eps', 0.08),
+                           dest='interface_eps', help='Interface term between'
+                           ' unlike phases (Grenier 2009), [0, 1]; 0 = off '
+                           '(default %(default)s).')
+        group.add_argument('--neighbour-count', choices=NEIGHBOUR_COUNTS,
+                           default='smooth', dest='neighbour_count',
+                           help='N_i of Eqs. (8)-(9): smooth kernel estimate'
+                           ' (default) or the raw count.')
         group.add_argument('--cfl-acoustic', type=float, default=0.25,
                            dest='cfl_acoustic', help='Safety factor of the '
                            'acoustic time-step limit, (0, 1].')
@@ -113,6 +126,22 @@ class TwoPhaseApplication(Application):
         group.add_argument('--adapt-every', type=int, default=1,
                            dest='adapt_every', help='Steps between '
                            'split/merge passes (default 1).')
+        add_bool_argument(group, 'monitor', dest='monitor',
+                          help='Stability monitors: stop a diverging run '
+                          'cleanly, keeping its last good state.',
+                          default=True)
+        group.add_argument('--monitor-every', type=int, default=None,
+                           dest='monitor_every', help='Steps between '
+                           'monitor checks (default: each output step).')
+        group.add_argument('--max-speed', type=float, default=None,
+                           dest='max_speed', help='Monitor: largest '
+                           'allowed speed, m/s (default: the scene\'s '
+                           '%d x its reference speed).' % SPEED_FACTOR)
+        group.add_argument('--max-density-error', type=float, nargs=2,
+                           default=(0.1, 1.0), dest='max_density_error',
+                           metavar=('LIQUID', 'GAS'), help='Monitor: largest'
+                           ' allowed |rho - rho_r| / rho_r per phase '
+                           '(default %(default)s).')
         add_bool_argument(group, 'repulsion', dest='repulsion',
                           help='Use the repulsion of Eq. (15).', default=True)
         add_bool_argument(group, 'viscosity', dest='viscosity',
@@ -130,12 +159,24 @@ class TwoPhaseApplication(Application):
                                 self.scene_phase_props().items()
                                 if ph in self.effects.phases}
             o = self.options
+            if o.max_speed is not None and not o.max_speed > 0:
+                raise ValueError('max-speed must be > 0 m/s, got %r'
+                                 % o.max_speed)
+            for ph, tol in zip(('liquid', 'gas'), o.max_density_error):
+                if not tol > 0:
+                    raise ValueError('max-density-error of the %s must be > '
+                                     '0, got %r' % (ph, tol))
+            if o.monitor_every is not None and not o.monitor_every >= 1:
+                raise ValueError('monitor-every must be an integer >= 1 '
+                                 '(steps), got %r' % o.monitor_every)
             self.scheme.configure(
                 effects=self.effects, phase_props=self.phase_props,
                 p_ref=o.p_ref, chi=o.chi, zeta=o.zeta, eps=o.rep_eps,
                 n_ref=o.n_ref, cfl=o.cfl_acoustic,
                 continuity_across=o.continuity_across,
-                band_every=o.band_every, adapt_every=o.adapt_every)
+                band_every=o.band_every, adapt_every=o.adapt_every,
+                interface_eps=o.interface_eps,
+                neighbour_count=o.neighbour_count)
         except ValueError as exc:
             self._fail(str(exc))
 
@@ -199,8 +240,41 @@ class TwoPhaseApplication(Application):
     def default_pfreq(self):
         return 1000000
 
+    def reference_speed(self):
+        """A speed scale of the scene (m/s), for the monitor's limit."""
+        return 1.0
+
+    def fluid_bounds(self):
+        """``(lo, hi)`` the fluid must stay in, or ``None``."""
+        return None
+
     def create_tools(self):
-        return self.scheme.get_tools(self)
+        tools = list(self.scheme.get_tools(self))
+        o = self.options
+        if o.monitor:
+            from .monitors import StabilityMonitor
+            max_speed = o.max_speed
+            if max_speed is None:
+                max_speed = SPEED_FACTOR * self.reference_speed()
+            tol = dict(zip(('liquid', 'gas'), o.max_density_error))
+            try:
+                tools.append(StabilityMonitor(
+                    self, {ph: pp.rho_ref for ph, pp in
+                           self.phase_props.items()},
+                    {ph: tol[ph] for ph in self.phase_props},
+                    max_speed, bounds=self.fluid_bounds(),
+                    every=o.monitor_every, dim=self.scheme.dim,
+                    margin=0.5 * getattr(self, 'dx', 0.0)))
+            except ValueError as exc:
+                self._fail(str(exc))
+        return tools
+
+    def stability_monitor(self):
+        from .monitors import StabilityMonitor
+        for tool in self.tools:
+            if isinstance(tool, StabilityMonitor):
+                return tool
+        return None
 
     def create_nnps(self):
         return None
@@ -251,6 +325,62 @@ def plot_phases(fname, arrays, title='', scale=1e3, unit='mm'):
     ax.set_ylabel('y (%s)' % unit)
     ax.set_title(title)
     ax.legend(loc='upper right', markerscale=6, fontsize=8)
+    fig.tight_layout()
+    fig.savefig(fname, dpi=150)
+    plt.close(fig)
+
+
+def plot_spacing(fname, arrays, rho_ref, dim=2, title='', scale=1e3,
+                 unit='mm'):
+    """Write a PNG of the fluid particles coloured by their spacing
+    :math:`(m/\\rho_r)^{1/d}` (like Fig. 7 of the paper)."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import LogNorm
+    fig, ax = plt.subplots(figsize=(10, 5.5))
+    xs, ys, ds = [], [], []
+    for name, pa in arrays.items():
+        if name not in rho_ref:
+            continue
+        xs.append(pa.get('x') * scale)
+        ys.append(pa.get('y') * scale)
+        ds.append((pa.get('m') / rho_ref[name]) ** (1.0 / dim) * scale)
+    if not xs:
+        plt.close(fig)
+        return
+    x, y, d = (np.concatenate(a) for a in (xs, ys, ds))
+    vmin, vmax = d.min(), max(d.max(), d.min() * 1.0001)
+    sc = ax.scatter(x, y, s=0.6, c=d, cmap='viridis', lw=0,
+                    norm=LogNorm(vmin=vmin, vmax=vmax))
+    fig.colorbar(sc, ax=ax, label='particle spacing (%s)' % unit,
+                 shrink=0.8)
+    ax.set_aspect('equal')
+    ax.set_xlabel('x (%s)' % unit)
+    ax.set_ylabel('y (%s)' % unit)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(fname, dpi=150)
+    plt.close(fig)
+
+
+def plot_relative_number(fname, series, scale=1e3, unit='ms', title=''):
+    """Write a PNG of the relative particle number R_N(t) of Eq. (30) per
+    phase (like Fig. 11), from an adaptivity tool's ``series()``."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for key in sorted(series):
+        if key.startswith('RN_'):
+            ax.plot(series['t'] * scale, 100 * series[key], '.-',
+                    label=key[3:])
+    ax.set_xlabel('t (%s)' % unit)
+    ax.set_ylabel('R_N = N / N_finest uniform (%)')
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend()
+    ax.set_title(title)
     fig.tight_layout()
     fig.savefig(fname, dpi=150)
     plt.close(fig)

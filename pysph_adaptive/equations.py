@@ -20,7 +20,7 @@ References
    7057-7075.
 .. [BonetLok1999] J. Bonet, T.-S. Lok, CMAME 180 (1999) 97-115.
 """
-from math import sqrt, pow
+from math import pi, pow, sqrt
 
 from pysph.sph.equation import Equation
 
@@ -144,6 +144,36 @@ class MomentumPressure(Equation):
     def loop(self, d_idx, s_idx, d_rho, s_rho, d_p, s_p, s_m, d_au, d_av, d_aw,
              DWI, DWJ):
         fac = -0.5 * s_m[s_idx] * (d_p[d_idx] + s_p[s_idx]) / (d_rho[d_idx] * s_rho[s_idx])  # Eq. (12)
+        d_au[d_idx] += fac * (DWI[0] + DWJ[0])
+        d_av[d_idx] += fac * (DWI[1] + DWJ[1])
+        d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
+
+
+class InterfacePressureRepulsion(Equation):
+    r"""**Interface term between unlike phases** (not in Yang & Kong; the
+    interface term of Grenier et al., J. Comput. Phys. 228, 2009).
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\epsilon_I
+              \sum_{j \in \text{other phase}} m_j
+              \frac{|p_i| + |p_j|}{\rho_i \rho_j} \nabla_i \bar W_{ij}
+
+    A small extra repulsion between particles of different phases,
+    proportional to the pressure level.  Without it a flat liquid--gas
+    interface at rest is unstable with a background pressure: gas-volume
+    disorder pushes the liquid surface, the liquid's pressure noise
+    accelerates the light gas, and both grow (measured: gas speed 0.06 ->
+    100 m/s in 2000 steps, 400-particle box, ``c_l = 100``, ``c_g = 300`` m/s,
+    ``p_r = 1e4`` Pa).  Antisymmetric in :math:`i, j`: momentum is
+    conserved.  ``eps`` = 0 switches it off; Grenier uses 0.08.
+    """
+
+    def __init__(self, dest, sources, eps=0.08):
+        self.eps = eps
+        super(InterfacePressureRepulsion, self).__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, d_rho, s_rho, d_p, s_p, s_m, d_au, d_av,
+             d_aw, DWI, DWJ):
+        fac = -0.5 * self.eps * s_m[s_idx] * (abs(d_p[d_idx]) + abs(s_p[s_idx])) / (d_rho[d_idx] * s_rho[s_idx])
         d_au[d_idx] += fac * (DWI[0] + DWJ[0])
         d_av[d_idx] += fac * (DWI[1] + DWJ[1])
         d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
@@ -388,20 +418,59 @@ class Gravity(Equation):
 
 
 class NeighbourCount(Equation):
-    r"""**Neighbour count** :math:`N_i` and :math:`\sum_j h_j` for Eqs. (8)-(9).
+    r"""**Neighbour number** :math:`N_i` and the neighbours' mean
+    :math:`h` for Eqs. (8)-(9).
 
-    Counts every particle (any phase or solid, itself included) with
-    :math:`r_{ij} < 2 h_i`, the support of particle *i*.
+    ``smooth=True`` (default): the kernel estimate of the number of
+    particles in the support,
+
+    .. math:: N_i = A_d (2h_i)^d \sum_j W(r_{ij}, h_i), \qquad
+              \langle h \rangle_i = \frac{\sum_j W(r_{ij}, h_i)\, h_j}
+              {\sum_j W(r_{ij}, h_i)},
+
+    with :math:`A_d (2h)^d` the length, area or volume of the support
+    (:math:`A_2 = \pi`).  On a uniform lattice it equals the raw count of
+    Eq. (10) (28 for :math:`h = 1.5\Delta s` in 2D) but varies smoothly as
+    particles move.  ``smooth=False``: the raw count of particles with
+    :math:`r_{ij} < 2h_i`, as the paper states.  The raw count jumps
+    between 25 and 29 on a square lattice (neighbours sit exactly at
+    :math:`r = 3\Delta s`), which makes :math:`h` jump by 4 %, and at a
+    liquid--gas interface those jumps grow into an instability (gas speed
+    1e-8 m/s with constant h, 90 m/s with the raw count after 2500 steps
+    in a 400-particle box at rest).  Counts every particle of any phase or
+    solid, itself included.
     """
+
+    def __init__(self, dest, sources, smooth=True, dim=2):
+        self.smooth = 1 if smooth else 0
+        self.dim = dim
+        if dim == 1:
+            self.support = 2.0
+        elif dim == 2:
+            self.support = pi
+        else:
+            self.support = 4.0 * pi / 3.0
+        super(NeighbourCount, self).__init__(dest, sources)
 
     def initialize(self, d_idx, d_nnbr, d_hsum):
         d_nnbr[d_idx] = 0.0
         d_hsum[d_idx] = 0.0
 
-    def loop(self, d_idx, s_idx, d_h, s_h, d_nnbr, d_hsum, RIJ):
-        if RIJ < 2.0 * d_h[d_idx]:
+    def loop(self, d_idx, s_idx, d_h, s_h, d_nnbr, d_hsum, RIJ, WI):
+        if self.smooth == 1:
+            d_nnbr[d_idx] += WI
+            d_hsum[d_idx] += WI * s_h[s_idx]
+        elif RIJ < 2.0 * d_h[d_idx]:
             d_nnbr[d_idx] += 1.0
             d_hsum[d_idx] += s_h[s_idx]
+
+    def post_loop(self, d_idx, d_h, d_nnbr, d_hsum):
+        wsum = 0.0
+        if self.smooth == 1:
+            wsum = d_nnbr[d_idx]
+            if wsum > 0.0:
+                d_nnbr[d_idx] = self.support * pow(2.0 * d_h[d_idx], self.dim) * wsum  # Eq. (10)
+                d_hsum[d_idx] = d_hsum[d_idx] / wsum * d_nnbr[d_idx]
 
 
 class SmoothingLengthHernquistKatz(Equation):

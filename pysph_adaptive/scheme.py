@@ -17,7 +17,10 @@ from .scene import PHASES, PhaseProperties, SceneEffects, _check
 from . import equations as eq
 
 #: Forms of the continuity equation for pairs of unlike phases.
-CONTINUITY_ACROSS = ('lighter', 'volume', 'mass')
+CONTINUITY_ACROSS = ('one-way', 'lighter', 'volume', 'mass')
+
+#: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
+NEIGHBOUR_COUNTS = ('smooth', 'count')
 
 #: Per-particle properties of a fluid array (besides PySPH's defaults).
 FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
@@ -123,6 +126,14 @@ class YangKongScheme(Scheme):
         Reference neighbour number :math:`N_r` of Eqs. (8)-(10) (28 in 2D).
     cfl, cfl_force, cfl_visc : float
         Safety factors of the acoustic, force and viscous time-step limits.
+    interface_eps : float
+        Strength of :class:`~pysph_adaptive.equations.InterfacePressureRepulsion`
+        between unlike phases, in [0, 1]; 0 (off) by default in the scheme,
+        the scenes switch it on.
+    neighbour_count : str
+        ``'smooth'`` (default, kernel estimate of :math:`N_i`) or
+        ``'count'`` (raw count, as printed); see
+        :class:`~pysph_adaptive.equations.NeighbourCount`.
     band_every, adapt_every : int
         Steps between reference-spacing refreshes (paper: 200) and between
         split/merge passes (default 1) when a phase adapts.
@@ -134,7 +145,8 @@ class YangKongScheme(Scheme):
     def __init__(self, effects, phase_props, dim=2, p_ref=1.0e4, chi=0.05,
                  zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
                  cfl_visc=0.125, continuity_across='lighter',
-                 band_every=200, adapt_every=1):
+                 band_every=200, adapt_every=1, interface_eps=0.0,
+                 neighbour_count='smooth'):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
@@ -151,6 +163,8 @@ class YangKongScheme(Scheme):
         self.continuity_across = continuity_across
         self.band_every = band_every
         self.adapt_every = adapt_every
+        self.interface_eps = interface_eps
+        self.neighbour_count = neighbour_count
         self.validate()
         super(YangKongScheme, self).__init__(
             fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
@@ -183,6 +197,12 @@ class YangKongScheme(Scheme):
         for name in ('cfl', 'cfl_force', 'cfl_visc'):
             val = getattr(self, name)
             _check(0 < val <= 1, "%s must be in (0, 1], got %r" % (name, val))
+        _check(0 <= self.interface_eps <= 1, "interface_eps (interface term"
+               " between phases) must be in [0, 1], got %r"
+               % (self.interface_eps,))
+        _check(self.neighbour_count in NEIGHBOUR_COUNTS, "neighbour_count "
+               "must be one of %s, got %r" % (', '.join(NEIGHBOUR_COUNTS),
+                                              self.neighbour_count))
         for name in ('band_every', 'adapt_every'):
             val = getattr(self, name)
             _check(int(val) == val and val >= 1, "%s must be an integer >= 1"
@@ -261,6 +281,10 @@ class YangKongScheme(Scheme):
                 forces.append(eq.ContinuityEquation(dest=f, sources=fluids))
             else:
                 forces.append(eq.ContinuityEquation(dest=f, sources=[f]))
+                heavier = all(self.phase_props[f].rho_ref >
+                              self.phase_props[o].rho_ref for o in others)
+                if self.continuity_across == 'one-way' and heavier:
+                    others = []
                 if others:
                     cls = (eq.ContinuityOtherPhase if self.continuity_across
                            == 'volume' else eq.ContinuityOtherPhaseLighter)
@@ -268,6 +292,10 @@ class YangKongScheme(Scheme):
             if solids:
                 forces.append(eq.ContinuitySolid(dest=f, sources=solids))
             forces.append(eq.MomentumPressure(dest=f, sources=fluids))
+            unlike = [o for o in fluids if o != f]
+            if unlike and self.interface_eps > 0:
+                forces.append(eq.InterfacePressureRepulsion(
+                    dest=f, sources=unlike, eps=self.interface_eps))
             if solids:
                 forces.append(eq.MomentumPressureSolid(
                     dest=f, sources=solids, slot=fx.slot(f)))
@@ -287,8 +315,9 @@ class YangKongScheme(Scheme):
                 forces.append(eq.Gravity(dest=f, sources=None, gx=g[0],
                                          gy=g[1], gz=g[2]))
             if fx.h_update != 'constant':
-                forces.append(eq.NeighbourCount(dest=f,
-                                                sources=fluids + solids))
+                forces.append(eq.NeighbourCount(
+                    dest=f, sources=fluids + solids, dim=self.dim,
+                    smooth=self.neighbour_count == 'smooth'))
                 cls = (eq.SmoothingLengthYangKong if fx.h_update == 'eq9'
                        else eq.SmoothingLengthHernquistKatz)
                 forces.append(cls(dest=f, sources=None, n_ref=self.n_ref,

@@ -35,6 +35,12 @@ class BoxScene(TwoPhaseApplication):
                            dest='gravity')
         group.add_argument('--shake', type=float, default=0.0, dest='shake')
         group.add_argument('--seed', type=int, default=1, dest='seed')
+        group.add_argument('--column', type=float, default=1.0,
+                           dest='column', help='Liquid only in x < column *'
+                           ' width (a dam-break column), (0, 1].')
+        group.add_argument('--coarsen', type=float, default=2.0,
+                           dest='coarsen', help='ds_max / ds_min of an '
+                           'adaptive gas (>= 1).')
 
     def consume_scene_options(self):
         o = self.options
@@ -44,6 +50,11 @@ class BoxScene(TwoPhaseApplication):
         if not 0.0 <= o.liquid_fraction <= 1.0:
             raise ValueError('liquid_fraction must be in [0, 1], got %r'
                              % o.liquid_fraction)
+        if not 0.0 < o.column <= 1.0:
+            raise ValueError('column must be in (0, 1], got %r' % o.column)
+        if not o.coarsen >= 1.0:
+            raise ValueError('coarsen (ds_max / ds_min) must be >= 1, got %r'
+                             % o.coarsen)
         self.dx = o.dx
         self.width = o.nx * o.dx
         self.height = o.ny * o.dx
@@ -57,7 +68,12 @@ class BoxScene(TwoPhaseApplication):
             phases.append('gas')
         gravity = (0.0, -o.gravity, 0.0) if o.gravity else None
         solids = {} if o.periodic else {'wall': 'fixed'}
+        adaptive = {}
+        if len(phases) == 2:
+            adaptive = self.adaptive_specs(
+                {'gas': (self.dx, o.coarsen * self.dx)})
         return SceneEffects(phases=tuple(phases), gravity=gravity,
+                            adaptive=adaptive,
                             viscosity=o.viscosity, repulsion=o.repulsion,
                             shepard_every=o.shepard_every,
                             h_update=o.h_update, solids=solids)
@@ -72,14 +88,31 @@ class BoxScene(TwoPhaseApplication):
         xs = (np.arange(o.nx) + 0.5) * dx
         ys = (np.arange(o.ny) + 0.5) * dx
         x, y = [a.ravel() for a in np.meshgrid(xs, ys)]
-        is_liq = y < o.liquid_fraction * self.height
+        def liquid_region(q):
+            return ((q[:, 1] < o.liquid_fraction * self.height) &
+                    (q[:, 0] < o.column * self.width))
+        is_liq = liquid_region(np.column_stack([x, y]))
         arrays = []
         uid = 0
         rng = np.random.default_rng(o.seed)
+        self.n_reference = {'liquid': int(is_liq.sum()),
+                            'gas': int((~is_liq).sum())}
         for name, mask in (('liquid', is_liq), ('gas', ~is_liq)):
             if name not in self.effects.phases:
                 continue
-            pa = make_fluid(name, x[mask], y[mask], dx,
+            xp, yp, dsp = x[mask], y[mask], dx
+            spec = self.effects.adaptive.get(name)
+            if spec is not None:
+                from .adaptivity import Box, adaptive_lattice
+                box = Box(2, (0, 0), (self.width, self.height),
+                          (o.periodic, o.periodic))
+                pts, dsp = adaptive_lattice(
+                    (0, 0), (self.width, self.height),
+                    lambda q: ~liquid_region(q),
+                    np.column_stack([x[is_liq], y[is_liq]]), spec, box)
+                xp, yp = pts[:, 0], pts[:, 1]
+                mask = np.ones(len(xp), bool)
+            pa = make_fluid(name, xp, yp, dsp,
                             self.phase_props[name], uid_start=uid)
             uid += mask.sum()
             if o.shake > 0:
@@ -98,7 +131,7 @@ class BoxScene(TwoPhaseApplication):
             if o.gravity and name == 'gas':
                 pp = self.phase_props['gas']
                 pa.rho[:] = pp.rho_ref + pp.rho_ref * o.gravity * (
-                    self.height - y[mask]) / pp.c**2
+                    self.height - yp) / pp.c**2
             arrays.append(pa)
         if not o.periodic:
             nl = 4

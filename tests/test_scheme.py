@@ -89,6 +89,10 @@ def test_unknown_effect_name_raises():
     (dict(n_ref=0.0), 'n_ref'),
     (dict(cfl=1.5), 'cfl'),
     (dict(continuity_across='both'), 'continuity_across'),
+    (dict(interface_eps=-0.1), 'interface_eps'),
+    (dict(neighbour_count='exact'), 'neighbour_count'),
+    (dict(band_every=0), 'band_every'),
+    (dict(adapt_every=1.5), 'adapt_every'),
 ])
 def test_bad_scheme_parameters_raise(kw, match):
     fx = SceneEffects()
@@ -111,3 +115,29 @@ def test_phase_props_for_absent_phase_raise():
     with pytest.raises(ValueError, match="phase 'gas' given but not"):
         YangKongScheme(effects=SceneEffects(phases=('liquid',)),
                        phase_props=props)
+
+
+def test_interface_term_only_between_unlike_phases():
+    fx = SceneEffects()
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    on = YangKongScheme(effects=fx, phase_props=props, interface_eps=0.08)
+    terms = [e for e in all_equations(on)
+             if isinstance(e, eq.InterfacePressureRepulsion)]
+    assert sorted((e.dest, tuple(e.sources)) for e in terms) == [
+        ('gas', ('liquid',)), ('liquid', ('gas',))]
+    off = YangKongScheme(effects=fx, phase_props=props, interface_eps=0.0)
+    assert not any(isinstance(e, eq.InterfacePressureRepulsion)
+                   for e in all_equations(off))
+    one = make_scheme(phases=('liquid',))
+    one.interface_eps = 0.08
+    assert not any(isinstance(e, eq.InterfacePressureRepulsion)
+                   for e in all_equations(one))
+
+
+def test_adaptive_scene_gets_the_adaptivity_tool_only_when_declared():
+    from pysph_adaptive.adaptivity import AdaptivePhase
+    spec = AdaptivePhase(ds_min=1e-4, ds_max=2e-4, cr=1.2)
+    fx = SceneEffects(adaptive={'gas': spec})
+    assert fx.adaptive['gas'] is spec
+    with pytest.raises(ValueError, match='both phases'):
+        SceneEffects(phases=('gas',), adaptive={'gas': spec})

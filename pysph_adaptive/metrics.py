@@ -1,0 +1,87 @@
+"""Measures of a run's liquid--gas interface, for comparing resolutions.
+
+The liquid region of a run is where the SPH colour function of its liquid
+particles,
+
+.. math:: c(\\mathbf{x}) = \\sum_j V_j W(\\mathbf{x} - \\mathbf{x}_j, h_j),
+   \\qquad V_j = m_j / \\rho_j,
+
+(cubic spline, Eq. 18) exceeds 1/2 on a common grid.  Two runs are compared
+by the area of the symmetric difference of their liquid regions divided by
+the length of the reference interface: the **mean interface distance**
+(m).  It is zero for identical interfaces and equals the offset for a
+shifted straight interface.
+"""
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+def _cubic_spline_2d(q):
+    """Eq. (18) in 2D without the 1/h^2 factor."""
+    w = np.where(q < 1.0, (2.0 - q)**3 - 4.0 * (1.0 - q)**3,
+                 np.where(q < 2.0, (2.0 - q)**3, 0.0))
+    return 5.0 / (14.0 * np.pi) * w
+
+
+def colour_function(x, y, m, rho, h, gx, gy, box_x=None):
+    """The 2D liquid colour function on grid points ``gx, gy`` (flat).
+
+    ``box_x`` = (xmin, xmax) makes x periodic.
+    """
+    pts = np.column_stack([np.asarray(x, float), np.asarray(y, float)])
+    grid = np.column_stack([np.ravel(gx), np.ravel(gy)])
+    vol = np.asarray(m) / np.asarray(rho)
+    h = np.asarray(h, float)
+    c = np.zeros(len(grid))
+    if not len(pts):
+        return c
+    if box_x is not None:
+        L = box_x[1] - box_x[0]
+        lo_y = min(pts[:, 1].min(), grid[:, 1].min())
+        ext = max(pts[:, 1].max(), grid[:, 1].max()) - lo_y
+        boxsize = [L, 3 * ext + 1.0]
+        shift = np.array([box_x[0], lo_y])
+        pts = np.mod(pts - shift, boxsize)
+        grid = np.mod(grid - shift, boxsize)
+    else:
+        boxsize = None
+    tree = cKDTree(pts, boxsize=boxsize)
+    gtree = cKDTree(grid, boxsize=boxsize)
+    sdm = tree.sparse_distance_matrix(gtree, 2.0 * h.max(),
+                                      output_type='coo_matrix')
+    q = sdm.data / h[sdm.row]
+    w = _cubic_spline_2d(q) / h[sdm.row]**2
+    np.add.at(c, sdm.col, vol[sdm.row] * w)
+    return c
+
+
+def liquid_mask(pa_like, gx, gy, box_x=None):
+    """Boolean grid of the liquid region (colour function > 1/2)."""
+    get = (lambda k: pa_like.get(k)) if hasattr(pa_like, 'get') and \
+        not isinstance(pa_like, dict) else (lambda k: pa_like[k])
+    c = colour_function(get('x'), get('y'), get('m'), get('rho'), get('h'),
+                        gx, gy, box_x)
+    return (c > 0.5).reshape(np.shape(gx))
+
+
+def interface_length(mask, cell):
+    """Length of the boundary of a boolean grid region (edge count x cell)."""
+    edges = (np.count_nonzero(mask[1:, :] != mask[:-1, :]) +
+             np.count_nonzero(mask[:, 1:] != mask[:, :-1]))
+    return edges * cell
+
+
+def mean_interface_distance(mask, ref_mask, cell):
+    """Area of the symmetric difference over the reference interface
+    length (m): the mean distance between the two interfaces."""
+    length = interface_length(ref_mask, cell)
+    if length == 0:
+        return 0.0
+    return np.count_nonzero(mask != ref_mask) * cell * cell / length
+
+
+def grid(xmin, xmax, ymin, ymax, cell):
+    """Cell-centred grid points (``gx``, ``gy`` 2D arrays, index [iy, ix])."""
+    xs = np.arange(xmin + 0.5 * cell, xmax, cell)
+    ys = np.arange(ymin + 0.5 * cell, ymax, cell)
+    return np.meshgrid(xs, ys)

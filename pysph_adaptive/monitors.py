@@ -1,0 +1,249 @@
+"""Run monitors: stop a diverging run cleanly, keeping its last good state.
+
+:class:`StabilityMonitor` is a post-step tool (on by default in every
+scene).  Every ``every`` steps (default: each output step) it checks
+
+* NaN/inf in positions, velocities, density, pressure, mass, h;
+* the density error :math:`\\max |\\rho-\\rho_r|/\\rho_r` per phase;
+* the maximum speed against ``max_speed`` (m/s);
+* fluid particles outside the domain box ``bounds`` (this also catches
+  particles that crossed a bottom or side wall placed at the box edge);
+* phase mixing: the fraction of a phase's particles with no particle of
+  their own phase inside their support :math:`2h` (a liquid particle
+  alone in the gas or a gas particle trapped in the liquid);
+* total mass per phase, against its initial value (relative ``1e-10``);
+* the particle count per phase within ``count_bounds`` times its
+  initial count.
+
+When a check passes it keeps a copy of the particles (the last good
+state).  On a violation it writes that state as an ordinary PySPH output
+file ``<fname>_last_good_<step>.hdf5`` (or ``.npz``), a JSON report
+``stability_report.json`` (which check, which particles, where, step and
+time), prints one line and exits with status 3.  Earlier output files are
+untouched.
+"""
+import json
+import os
+
+import numpy as np
+from scipy.spatial import cKDTree
+from pysph.solver.tools import Tool
+
+from .scene import _check
+
+#: Exit status of a run stopped by a monitor.
+EXIT_STATUS = 3
+
+CHECKED_PROPS = ('x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h')
+
+
+class StabilityViolation(SystemExit):
+    """Raised (as a ``SystemExit`` with status 3) when a check fails."""
+
+    def __init__(self, message, report):
+        super(StabilityViolation, self).__init__(EXIT_STATUS)
+        self.message = message
+        self.report = report
+
+    def __str__(self):
+        return self.message
+
+
+class StabilityMonitor(Tool):
+    """Checks a running simulation and stops it cleanly on divergence.
+
+    Parameters
+    ----------
+    app : pysph Application
+        For ``particles``, ``output_dir`` and the file name.
+    rho_ref : dict
+        Reference density per fluid phase.
+    max_density_error : dict
+        Allowed :math:`\\max|\\rho-\\rho_r|/\\rho_r` per phase (> 0).
+    max_speed : float
+        Allowed speed, m/s (> 0); scenes use a multiple of their
+        reference speed.
+    bounds : tuple or None
+        ``(lo, hi)`` of the fluid domain (per axis; use ``-inf``/``inf`` for
+        an open or periodic side); a margin of one coarse spacing is
+        allowed.
+    max_mixed_fraction : float
+        Allowed fraction of a phase's particles isolated in the other
+        phase, in [0, 1].
+    count_bounds : tuple
+        ``(low, high)`` factors on each phase's initial count.
+    every : int or None
+        Check every this many steps; ``None`` = at each output step.
+    dim : int
+    """
+
+    def __init__(self, app, rho_ref, max_density_error, max_speed,
+                 bounds=None, max_mixed_fraction=0.02,
+                 count_bounds=(0.05, 20.0), every=None, dim=2,
+                 margin=0.0):
+        _check(max_speed > 0, "max_speed must be > 0 m/s, got %r"
+               % (max_speed,))
+        for ph, tol in max_density_error.items():
+            _check(tol > 0, "max_density_error[%r] must be > 0, got %r"
+                   % (ph, tol))
+        _check(0 <= max_mixed_fraction <= 1, "max_mixed_fraction must be in "
+               "[0, 1], got %r" % (max_mixed_fraction,))
+        _check(every is None or (int(every) == every and every >= 1),
+               "monitor interval must be None (each output) or an integer "
+               ">= 1, got %r" % (every,))
+        self.app = app
+        self.rho_ref = dict(rho_ref)
+        self.max_density_error = dict(max_density_error)
+        self.max_speed = float(max_speed)
+        self.bounds = bounds
+        self.margin = margin
+        self.max_mixed_fraction = max_mixed_fraction
+        self.count_bounds = count_bounds
+        self.every = every
+        self.dim = dim
+        self.arrays = [pa for pa in app.particles]
+        self.fluids = [pa for pa in self.arrays if pa.name in self.rho_ref]
+        self.mass0 = {pa.name: float(np.sum(pa.m)) for pa in self.fluids}
+        self.count0 = {pa.name: pa.get_number_of_particles(real=True)
+                       for pa in self.fluids}
+        self.extremes = {}
+        self.checks = 0
+        self._good = None
+        self._good_data = None
+        self._snapshot(None)
+
+    # -- the checks ---------------------------------------------------------
+    def check(self):
+        """Return ``None`` if all is well, else a report dict."""
+        self.checks += 1
+        for pa in self.fluids:
+            name = pa.name
+            n = pa.get_number_of_particles(real=True)
+            for prop in CHECKED_PROPS:
+                vals = pa.get(prop)
+                bad = np.flatnonzero(~np.isfinite(vals))
+                if len(bad):
+                    return self._report('non-finite %s' % prop, pa, bad)
+            err = np.abs(pa.rho / self.rho_ref[name] - 1.0)
+            self._extreme(name, 'max_density_error', err.max() if n else 0)
+            bad = np.flatnonzero(err > self.max_density_error[name])
+            if len(bad):
+                return self._report(
+                    'density error %.3g > %.3g' % (err.max(),
+                                                   self.max_density_error[
+                                                       name]), pa, bad)
+            speed = np.sqrt(pa.u**2 + pa.v**2 + pa.w**2)
+            self._extreme(name, 'max_speed', speed.max() if n else 0)
+            bad = np.flatnonzero(speed > self.max_speed)
+            if len(bad):
+                return self._report('speed %.3g m/s > %.3g m/s'
+                                    % (speed.max(), self.max_speed), pa, bad)
+            if self.bounds is not None:
+                pos = self._pos(pa)
+                lo = np.asarray(self.bounds[0], float)[:self.dim] - self.margin
+                hi = np.asarray(self.bounds[1], float)[:self.dim] + self.margin
+                bad = np.flatnonzero(np.any((pos < lo) | (pos > hi), axis=1))
+                if len(bad):
+                    return self._report('particles outside the domain %s-%s'
+                                        % (lo.tolist(), hi.tolist()), pa, bad)
+            m = float(np.sum(pa.m))
+            if abs(m - self.mass0[name]) > 1e-10 * self.mass0[name]:
+                return self._report('total mass changed by %.3g (relative)'
+                                    % ((m - self.mass0[name]) /
+                                       self.mass0[name]), pa, np.zeros(0, int))
+            lo_c, hi_c = self.count_bounds
+            if not lo_c * self.count0[name] <= n <= hi_c * self.count0[name]:
+                return self._report('particle count %d outside [%g, %g] x '
+                                    'initial %d' % (n, lo_c, hi_c,
+                                                    self.count0[name]),
+                                    pa, np.zeros(0, int))
+        mixed = self._mixing()
+        if mixed is not None:
+            return mixed
+        return None
+
+    def _mixing(self):
+        if len(self.fluids) < 2 or self.max_mixed_fraction >= 1:
+            return None
+        for pa in self.fluids:
+            n = pa.get_number_of_particles(real=True)
+            if n < 2:
+                continue
+            pos = self._pos(pa)
+            d, _ = cKDTree(pos).query(pos, k=2)
+            alone = d[:, 1] > 2.0 * pa.h
+            frac = alone.mean()
+            self._extreme(pa.name, 'max_isolated_fraction', frac)
+            if frac > self.max_mixed_fraction:
+                return self._report(
+                    'phase mixing: %.2g%% of %s particles have no %s '
+                    'neighbour within 2h (allowed %.2g%%)'
+                    % (100 * frac, pa.name, pa.name,
+                       100 * self.max_mixed_fraction), pa,
+                    np.flatnonzero(alone))
+        return None
+
+    def _pos(self, pa):
+        return np.column_stack([pa.get(c) for c in ('x', 'y', 'z')[:self.dim]])
+
+    def _extreme(self, phase, key, val):
+        d = self.extremes.setdefault(phase, {})
+        d[key] = max(d.get(key, 0.0), float(val))
+
+    def _report(self, what, pa, idx):
+        idx = np.asarray(idx, dtype=int)[:20]
+        rep = dict(check=what, array=pa.name, count=int(len(idx)),
+                   uid=pa.uid[idx].tolist() if 'uid' in pa.properties
+                   else idx.tolist(),
+                   positions=self._pos(pa)[idx].tolist())
+        return rep
+
+    # -- snapshots and stopping ------------------------------------------
+    def _snapshot(self, solver):
+        self._good = [pa.extract_particles(
+            np.arange(pa.get_number_of_particles(real=True)))
+            for pa in self.arrays]
+        for src, dst in zip(self.arrays, self._good):
+            dst.set_name(src.name)
+            dst.set_output_arrays(src.output_property_arrays)
+        if solver is None:          # the initial state
+            self._good_data = dict(t=0.0, dt=0.0, count=0)
+        else:
+            self._good_data = dict(t=solver.t + solver.dt, dt=solver.dt,
+                                   count=solver.count + 1)
+
+    def _stop(self, solver, report):
+        from pysph.solver.utils import dump
+        out = getattr(self.app, 'output_dir', '.')
+        report.update(step=int(solver.count + 1), t=float(solver.t +
+                                                          solver.dt))
+        fname = None
+        if self._good is not None:
+            base = os.path.join(out, '%s_last_good_%05d' % (
+                getattr(self.app, 'fname', 'run'), self._good_data['count']))
+            dump(base, self._good, self._good_data, detailed_output=False,
+                 only_real=True)
+            fname = base
+            report['last_good'] = dict(self._good_data,
+                                       file=os.path.basename(base))
+        report['extremes'] = self.extremes
+        with open(os.path.join(out, 'stability_report.json'), 'w') as fp:
+            json.dump(report, fp, indent=2)
+        msg = ('pysph_adaptive: run stopped at step %d, t = %.4g s: %s in %r '
+               '(%d particles, e.g. uid %s at %s); last good state: %s; '
+               'report: stability_report.json'
+               % (report['step'], report['t'], report['check'],
+                  report['array'], report['count'], report['uid'][:3],
+                  np.round(report['positions'][:1], 6).tolist(),
+                  fname or 'none'))
+        print(msg)
+        raise StabilityViolation(msg, report)
+
+    def post_step(self, solver):
+        every = self.every or getattr(solver, 'pfreq', 100)
+        if (solver.count + 1) % every:
+            return
+        report = self.check()
+        if report is not None:
+            self._stop(solver, report)
+        self._snapshot(solver)

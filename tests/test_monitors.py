@@ -1,0 +1,56 @@
+"""Stability monitors stop a diverging run cleanly and keep its last good
+state; bad monitor settings are rejected before compile."""
+import json
+import os
+
+import numpy as np
+import pytest
+from pysph.solver.utils import get_files, load
+
+from pysph_adaptive.monitors import EXIT_STATUS
+from pysph_adaptive.testing import BoxScene
+
+BOX = ['--periodic', '--nx', 12, '--ny', 12, '--dx', 1e-3, '--shake', 0.5,
+       '--c-liquid', 20, '--c-gas', 30, '--p-ref', 60]
+
+
+def test_healthy_run_passes_and_records_extremes(run, tmp_path):
+    app = run(BoxScene(fname='ok'), tmp_path, *BOX, '--max-steps', 40,
+              '--monitor-every', 10)
+    mon = app.stability_monitor()
+    assert mon.checks == 4
+    assert 0 < mon.extremes['liquid']['max_speed'] < 1.0
+    assert mon.extremes['liquid']['max_density_error'] < 0.1
+
+
+def test_violation_stops_with_report_and_last_good_state(run, tmp_path):
+    # The shaken box compresses the liquid by more than 1e-6 at once.
+    with pytest.raises(SystemExit) as exc:
+        run(BoxScene(fname='bad'), tmp_path, *BOX, '--max-steps', 100,
+            '--monitor-every', 5, '--max-density-error', 1e-6, 1e-6,
+            '--pfreq', 5)
+    assert exc.value.code == EXIT_STATUS
+    rep = json.load(open(os.path.join(str(tmp_path),
+                                      'stability_report.json')))
+    assert rep['check'].startswith('density error')
+    assert rep['step'] == 5 and rep['count'] > 0
+    assert len(rep['positions'][0]) == 2
+    good = rep['last_good']
+    data = load(os.path.join(str(tmp_path), good['file'] + '.hdf5'))
+    assert data['solver_data']['count'] == 0
+    assert data['arrays']['liquid'].get_number_of_particles() > 0
+    # Earlier output stays readable.
+    first = load(get_files(str(tmp_path), 'bad')[0])
+    assert np.all(np.isfinite(first['arrays']['gas'].get('rho')))
+
+
+@pytest.mark.parametrize('args, word', [
+    (['--max-speed', '-1'], 'max-speed'),
+    (['--max-density-error', '0', '1'], 'max-density-error'),
+    (['--monitor-every', '0'], 'monitor-every'),
+])
+def test_bad_monitor_settings(run, tmp_path, capsys, args, word):
+    with pytest.raises(SystemExit) as exc:
+        run(BoxScene(fname='x'), tmp_path, *BOX, *args)
+    assert exc.value.code == 2
+    assert word in capsys.readouterr().err
