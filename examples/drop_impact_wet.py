@@ -79,7 +79,7 @@ def adaptive_gas_points(liquid_xy, spec, width=WIDTH, height=HEIGHT):
 
 
 class DropImpactWet(TwoPhaseApplication):
-    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.15e-3,
+    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.1e-3,
                     adaptive=True, cr_gas=1.2, cr_liquid=1.0, level=1,
                     coarsest_level=0)
 

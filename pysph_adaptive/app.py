@@ -85,14 +85,15 @@ class TwoPhaseApplication(Application):
                            help='Continuity form for liquid-gas pairs '
                            '(default %(default)s).')
         group.add_argument('--interface-eps', type=float,
-                           default=d.get('interface_eps', 0.08),
+                           default=d.get('interface_eps', 0.0),
                            dest='interface_eps', help='Interface term between'
                            ' unlike phases (Grenier 2009), [0, 1]; 0 = off '
                            '(default %(default)s).')
         group.add_argument('--neighbour-count', choices=NEIGHBOUR_COUNTS,
-                           default='smooth', dest='neighbour_count',
-                           help='N_i of Eqs. (8)-(9): smooth kernel estimate'
-                           ' (default) or the raw count.')
+                           default='count', dest='neighbour_count',
+                           help='N_i of Eqs. (8)-(9): the raw count '
+                           '(default, as printed) or a smooth kernel '
+                           'estimate.')
         group.add_argument('--cfl-acoustic', type=float, default=0.25,
                            dest='cfl_acoustic', help='Safety factor of the '
                            'acoustic time-step limit, (0, 1].')
@@ -126,6 +127,9 @@ class TwoPhaseApplication(Application):
         group.add_argument('--adapt-every', type=int, default=1,
                            dest='adapt_every', help='Steps between '
                            'split/merge passes (default 1).')
+        group.add_argument('--output-at-times', default='',
+                           dest='output_at_times', metavar='T1,T2,...',
+                           help='Also write output at these times (s).')
         add_bool_argument(group, 'monitor', dest='monitor',
                           help='Stability monitors: stop a diverging run '
                           'cleanly, keeping its last good state.',
@@ -230,8 +234,18 @@ class TwoPhaseApplication(Application):
             tf = self.defaults['tf']
         if tf <= 0:
             self._fail('tf (end time) must be > 0 s, got %r' % tf)
+        try:
+            times = [float(t) for t in self.options.output_at_times.split(',')
+                     if t.strip()]
+        except ValueError:
+            self._fail('output-at-times must be comma-separated times in s, '
+                       'got %r' % self.options.output_at_times)
+        if any(not 0 < t <= tf for t in times):
+            self._fail('output-at-times must lie in (0, tf = %g] s, got %r'
+                       % (tf, times))
         self.scheme.configure_solver(tf=tf, dt=self.initial_dt(),
-                                     pfreq=self.default_pfreq())
+                                     pfreq=self.default_pfreq(),
+                                     output_at_times=times)
 
     def initial_dt(self):
         """A safe first time step; adaptive stepping takes over after it."""

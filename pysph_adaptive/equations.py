@@ -421,8 +421,8 @@ class NeighbourCount(Equation):
     r"""**Neighbour number** :math:`N_i` and the neighbours' mean
     :math:`h` for Eqs. (8)-(9).
 
-    ``smooth=True`` (default): the kernel estimate of the number of
-    particles in the support,
+    ``smooth=True``: the kernel estimate of the number of particles in the
+    support,
 
     .. math:: N_i = A_d (2h_i)^d \sum_j W(r_{ij}, h_i), \qquad
               \langle h \rangle_i = \frac{\sum_j W(r_{ij}, h_i)\, h_j}
@@ -431,17 +431,21 @@ class NeighbourCount(Equation):
     with :math:`A_d (2h)^d` the length, area or volume of the support
     (:math:`A_2 = \pi`).  On a uniform lattice it equals the raw count of
     Eq. (10) (28 for :math:`h = 1.5\Delta s` in 2D) but varies smoothly as
-    particles move.  ``smooth=False``: the raw count of particles with
-    :math:`r_{ij} < 2h_i`, as the paper states.  The raw count jumps
-    between 25 and 29 on a square lattice (neighbours sit exactly at
-    :math:`r = 3\Delta s`), which makes :math:`h` jump by 4 %, and at a
-    liquid--gas interface those jumps grow into an instability (gas speed
-    1e-8 m/s with constant h, 90 m/s with the raw count after 2500 steps
-    in a 400-particle box at rest).  Counts every particle of any phase or
-    solid, itself included.
+    particles move.  ``smooth=False`` (default): the raw count of particles
+    with :math:`r_{ij} < 2h_i`, as the paper states.
+
+    Measured trade-off (400-particle periodic box, half liquid, half gas,
+    ``c_l = 100``, ``c_g = 300`` m/s, ``p_r = 1e4`` Pa): on a lattice at rest
+    the raw count jumps between 25 and 29 (neighbours sit exactly at
+    :math:`r = 3\Delta s`), h jumps by 4 % and the interface goes unstable
+    (gas speed 106 m/s after 2500 steps); the smooth estimate keeps it at
+    rest (1e-12 m/s).  But in a box shaken at 0.3 m/s (``c_g = 60``,
+    ``p_r = 200``) the smooth estimate follows the compression and the gas
+    reaches 1.7e3 m/s in 200 steps against 16 m/s with the raw count.
+    Counts every particle of any phase or solid, itself included.
     """
 
-    def __init__(self, dest, sources, smooth=True, dim=2):
+    def __init__(self, dest, sources, smooth=False, dim=2):
         self.smooth = 1 if smooth else 0
         self.dim = dim
         if dim == 1:

@@ -131,8 +131,8 @@ class YangKongScheme(Scheme):
         between unlike phases, in [0, 1]; 0 (off) by default in the scheme,
         the scenes switch it on.
     neighbour_count : str
-        ``'smooth'`` (default, kernel estimate of :math:`N_i`) or
-        ``'count'`` (raw count, as printed); see
+        ``'count'`` (default, the raw count as printed) or ``'smooth'``
+        (kernel estimate of :math:`N_i`); see
         :class:`~pysph_adaptive.equations.NeighbourCount`.
     band_every, adapt_every : int
         Steps between reference-spacing refreshes (paper: 200) and between
@@ -146,7 +146,7 @@ class YangKongScheme(Scheme):
                  zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
                  cfl_visc=0.125, continuity_across='lighter',
                  band_every=200, adapt_every=1, interface_eps=0.0,
-                 neighbour_count='smooth'):
+                 neighbour_count='count'):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects

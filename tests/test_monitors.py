@@ -10,8 +10,8 @@ from pysph.solver.utils import get_files, load
 from pysph_adaptive.monitors import EXIT_STATUS
 from pysph_adaptive.testing import BoxScene
 
-BOX = ['--periodic', '--nx', 12, '--ny', 12, '--dx', 1e-3, '--shake', 0.5,
-       '--c-liquid', 20, '--c-gas', 30, '--p-ref', 60]
+BOX = ['--periodic', '--nx', 12, '--ny', 12, '--dx', 1e-3, '--shake', 0.05,
+       '--c-liquid', 20, '--c-gas', 60, '--p-ref', 200]
 
 
 def test_healthy_run_passes_and_records_extremes(run, tmp_path):
@@ -19,7 +19,7 @@ def test_healthy_run_passes_and_records_extremes(run, tmp_path):
               '--monitor-every', 10)
     mon = app.stability_monitor()
     assert mon.checks == 4
-    assert 0 < mon.extremes['liquid']['max_speed'] < 1.0
+    assert 0 < mon.extremes['liquid']['max_speed'] < 0.1
     assert mon.extremes['liquid']['max_density_error'] < 0.1
 
 

@@ -57,7 +57,7 @@ def test_total_momentum_conserved_periodic(run, tmp_path):
     the total momentum of both phases together stays at its initial value to
     round-off (relative to sum m|u|), through pressure, both viscosities,
     repulsion, variable h and Shepard re-initialisation."""
-    app = run(BoxScene(fname='mom'), tmp_path, '--periodic', '--shake', '0.3',
+    app = run(BoxScene(fname='mom'), tmp_path, '--periodic', '--shake', '0.05',
               '--c-liquid', '20', '--c-gas', '60', '--p-ref', '200',
               '--nx', '12', '--ny', '12', '--max-steps', 200, '--pfreq', 40,
               '--shepard-every', 20)

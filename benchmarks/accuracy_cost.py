@@ -1,0 +1,299 @@
+"""What accuracy costs in time: uniform and adaptive runs side by side.
+
+Runs, one after another in this process, uniform Levels 1, 2, 3 (Level 3,
+the finest, is the reference) and adaptive runs with C_r = 1.05, 1.1, 1.2
+(liquid and interface at Level 3, gas coarsening to Level 1) to the same
+end time, and records for each: wall and CPU time, steps, particle-steps
+(sum over steps of the particle count), time-averaged and min/max R_N per
+phase, splits and merges, and the error against Level 3:
+
+* ``interface``: mean distance between the run's liquid--gas interface and
+  Level 3's at the same times (colour function of the liquid on a common
+  grid, :mod:`pysph_adaptive.metrics`), averaged over the compared times;
+* ``front``: relative error of the scene's measured quantity (the surge
+  front position for ``column``);
+* mass drift per phase (relative).
+
+Efficiency = (speed-up vs Level 3) / (particle-steps of Level 3 /
+particle-steps of the run): 1 means the run costs exactly its particle
+count.
+
+Scenes: ``column`` (default; a liquid column collapsing in a gas-filled
+tank, ``pysph_adaptive.testing.BoxScene``; Levels 1/2/3 = 4/2/1 mm) and
+``wet`` (``examples/drop_impact_wet.py``; Levels 1/2/3 of Table 1).
+
+Usage::
+
+    python benchmarks/accuracy_cost.py                    # column, quick
+    python benchmarks/accuracy_cost.py --scene wet --openmp
+    python benchmarks/accuracy_cost.py --tiny             # a few steps
+
+Writes ``benchmarks/results/accuracy_cost_<scene>_<size>.json`` and
+``docs/accuracy_cost_<scene>_<size>.png``.
+"""
+import argparse
+import json
+import os
+import platform
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, 'examples'))
+
+
+from pysph.solver.tools import Tool  # noqa: E402
+
+
+class ParticleStepCounter(Tool):
+    """Post-step tool summing the fluid particle count over steps."""
+
+    def __init__(self, arrays):
+        self.arrays = arrays
+        self.particle_steps = 0
+
+    def post_step(self, solver):
+        for pa in self.arrays:
+            self.particle_steps += pa.get_number_of_particles(real=True)
+
+
+# -- scene definitions ---------------------------------------------------------
+def column_scene(size):
+    from pysph_adaptive.testing import BoxScene
+    tf = {'tiny': 2e-4, 'quick': 0.04, 'paper': 0.08}[size]
+    base = ['--liquid-fraction', 0.6, '--column', 0.35, '--gravity', 9.81,
+            '--c-liquid', 20, '--c-gas', 60, '--p-ref', 200, '--tf', tf]
+    # Box 80 mm x 48 mm; Level 1/2/3 = 4/2/1 mm.
+    levels = {1: 4e-3, 2: 2e-3, 3: 1e-3}
+
+    def lattice(dx):
+        return ['--dx', dx, '--nx', int(round(0.08 / dx)),
+                '--ny', int(round(0.048 / dx))]
+    runs = [('uniform L%d' % k, lattice(dx)) for k, dx in sorted(levels.items())]
+    for cr in (1.05, 1.1, 1.2):
+        runs.append(('adaptive Cr=%g' % cr, lattice(levels[3]) + [
+            '--adaptive', '--cr-gas', cr, '--coarsen', 4,
+            '--band-every', 20]))
+    return dict(cls=BoxScene, base=base, runs=runs, extent=(0, 0.08, 0, 0.048),
+                cell=0.25e-3, periodic_x=None, tf=tf, spacing=levels)
+
+
+def wet_scene(size):
+    from drop_impact_wet import DropImpactWet, WIDTH, HEIGHT, LEVEL_SPACING
+    tf = {'tiny': 2e-7, 'quick': 0.15e-3, 'paper': 2e-3}[size]
+    base = ['--tf', tf]
+    runs = [('uniform L%d' % k, ['--no-adaptive', '--level', k])
+            for k in (1, 2, 3)]
+    for cr in (1.05, 1.1, 1.2):
+        runs.append(('adaptive Cr=%g' % cr, ['--adaptive', '--level', 3,
+                                             '--coarsest-level', 1,
+                                             '--cr-gas', cr]))
+    return dict(cls=DropImpactWet, base=base, runs=runs,
+                extent=(0, WIDTH, -0.0, 0.5 * HEIGHT), cell=0.0125e-3,
+                periodic_x=(0.0, WIDTH), tf=tf,
+                spacing={k: LEVEL_SPACING[k] for k in (1, 2, 3)})
+
+
+SCENES = {'column': column_scene, 'wet': wet_scene}
+
+
+# -- one run ---------------------------------------------------------------------
+def run_one(scene, label, args, out, openmp, pfreq):
+    from pysph.solver.utils import get_files, load
+    app = scene['cls'](fname='run')
+    counter = {}
+    orig = app.create_tools
+
+    def create_tools():
+        tools = orig()
+        c = ParticleStepCounter([pa for pa in app.particles
+                                 if pa.name in ('liquid', 'gas')])
+        counter['tool'] = c
+        return list(tools) + [c]
+    app.create_tools = create_tools
+    common = [str(a) for a in scene['base'] + args]
+    if openmp:
+        common.append('--openmp')
+    argv = ['-d', out, '-q', '--pfreq', str(pfreq)] + common
+    # Compile first (not timed): a zero-step run of the same set-up.
+    app0 = scene['cls'](fname='warm')
+    app0.run(['-d', out + '_warm', '-q', '--max-steps', '0'] + common)
+    w0, c0 = time.perf_counter(), time.process_time()
+    app.run(argv)
+    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+    files = get_files(out, 'run')
+    snaps = [load(f) for f in files]
+    rec = dict(label=label, args=[str(a) for a in args], wall_time=wall,
+               cpu_time=cpu, steps=int(app.solver.count),
+               particle_steps=int(counter['tool'].particle_steps))
+    tool = app.adaptivity_tool()
+    first, last = snaps[0]['arrays'], snaps[-1]['arrays']
+    for ph in ('liquid', 'gas'):
+        m0, m1 = first[ph].get('m').sum(), last[ph].get('m').sum()
+        rec['mass_drift_' + ph] = float((m1 - m0) / m0)
+        rec['n_final_' + ph] = int(last[ph].get_number_of_particles())
+    if tool is not None:
+        s = tool.series()
+        rec.update(splits=int(tool.n_split), merges=int(tool.n_merge),
+                   adaptivity_time=float(tool.tool_time),
+                   adaptivity_share=float(tool.share))
+        for ph in ('liquid', 'gas'):
+            if 'RN_' + ph in s:
+                rn = s['RN_' + ph]
+                rec['RN_' + ph] = dict(mean=float(rn.mean()),
+                                       min=float(rn.min()),
+                                       max=float(rn.max()))
+        rec['RN_series'] = {k: s[k].tolist() for k in s if k == 't' or
+                            k.startswith('RN_')}
+    return rec, snaps
+
+
+def front_position(arrays):
+    """Largest x of the liquid (the surge front of the column)."""
+    x = arrays['liquid'].get('x')
+    return float(np.percentile(x, 99.5)) if len(x) else 0.0
+
+
+def errors(scene, snaps, ref_snaps):
+    from pysph_adaptive.metrics import (grid, liquid_mask,
+                                        mean_interface_distance)
+    x0, x1, y0, y1 = scene['extent']
+    gx, gy = grid(x0, x1, y0, y1, scene['cell'])
+    by_t = {round(s['solver_data']['t'], 12): s for s in snaps}
+    dist, front = [], []
+    for ref in ref_snaps[1:]:
+        t = round(ref['solver_data']['t'], 12)
+        if t not in by_t:
+            continue
+        a, r = by_t[t]['arrays'], ref['arrays']
+        ma = liquid_mask(a['liquid'], gx, gy, scene['periodic_x'])
+        mr = liquid_mask(r['liquid'], gx, gy, scene['periodic_x'])
+        dist.append(mean_interface_distance(ma, mr, scene['cell']))
+        fr = front_position(r)
+        front.append(abs(front_position(a) - fr) / max(fr, 1e-30))
+    return dict(interface=float(np.mean(dist)) if dist else float('nan'),
+                interface_final=float(dist[-1]) if dist else float('nan'),
+                front=float(np.mean(front)) if front else float('nan'),
+                compared_times=len(dist))
+
+
+def machine():
+    import pysph
+    import numpy
+    import scipy
+    return dict(cpus=os.cpu_count(), python=platform.python_version(),
+                platform=platform.platform(), pysph=pysph.__version__,
+                numpy=numpy.__version__, scipy=scipy.__version__,
+                omp_num_threads=os.environ.get('OMP_NUM_THREADS'))
+
+
+def plot(result, fname):
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    for r in result['runs']:
+        if r['label'].startswith('uniform L3'):
+            continue
+        mk = 'o' if r['label'].startswith('uniform') else 's'
+        ax.loglog(r['wall_time'], r['error']['interface'] * 1e3, mk,
+                  label=r['label'])
+    ax.set_xlabel('wall time (s)')
+    ax.set_ylabel('mean interface distance to Level 3 (mm)')
+    ax.grid(alpha=0.3, which='both')
+    ax.legend(fontsize=8)
+    ax.set_title('Cost of accuracy (%s, %s)' % (result['scene'],
+                                                result['size']))
+    for r in result['runs']:
+        s = r.get('RN_series')
+        if s and 'RN_gas' in s:
+            ax2.plot(np.array(s['t']), 100 * np.array(s['RN_gas']),
+                     label=r['label'] + ' gas')
+    ax2.set_xlabel('t (s)')
+    ax2.set_ylabel('R_N (%) vs uniform Level 3')
+    ax2.set_ylim(bottom=0)
+    ax2.grid(alpha=0.3)
+    ax2.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(fname, dpi=130)
+    plt.close(fig)
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.split('\n')[0])
+    p.add_argument('--scene', choices=sorted(SCENES), default='column')
+    size = p.add_mutually_exclusive_group()
+    size.add_argument('--quick', dest='size', action='store_const',
+                      const='quick')
+    size.add_argument('--paper', dest='size', action='store_const',
+                      const='paper')
+    size.add_argument('--tiny', dest='size', action='store_const',
+                      const='tiny', help='a few steps (machinery check)')
+    p.add_argument('--openmp', action='store_true')
+    p.add_argument('--only', default=None,
+                   help='comma-separated labels to run (default: all)')
+    p.add_argument('--outputs', type=int, default=4,
+                   help='number of compared times (default 4)')
+    p.add_argument('--results', default=os.path.join(HERE, 'results'))
+    p.add_argument('--plot-dir', default=os.path.join(ROOT, 'docs'))
+    opts = p.parse_args(argv)
+    opts.size = opts.size or 'quick'
+    scene = SCENES[opts.scene](opts.size)
+    work = tempfile.mkdtemp(prefix='accuracy_cost_')
+    runs = scene['runs']
+    if opts.only:
+        keep = opts.only.split(',')
+        runs = [r for r in runs if r[0] in keep or r[0].startswith('uniform L3')]
+    results, snaps = [], {}
+    for label, args in sorted(runs, key=lambda r: r[0] != 'uniform L3'):
+        # Output at common times: a fixed number of outputs by time.
+        out = os.path.join(work, label.replace(' ', '_').replace('=', ''))
+        print('accuracy_cost: running %s ...' % label, flush=True)
+        pfreq = 10 ** 9
+        rec, s = run_one(scene, label, args + ['--output-at-times'] + [
+            ','.join('%.10g' % (scene['tf'] * (k + 1) / opts.outputs)
+                     for k in range(opts.outputs))], out, opts.openmp, pfreq)
+        results.append(rec)
+        snaps[label] = s
+        print('accuracy_cost: %s: %.1f s wall, %d steps, %.3g particle-steps'
+              % (label, rec['wall_time'], rec['steps'],
+                 rec['particle_steps']), flush=True)
+    ref = next(r for r in results if r['label'] == 'uniform L3')
+    for r in results:
+        r['error'] = errors(scene, snaps[r['label']], snaps['uniform L3'])
+        r['speedup_vs_L3'] = ref['wall_time'] / r['wall_time']
+        ideal = ref['particle_steps'] / max(r['particle_steps'], 1)
+        r['ideal_speedup'] = ideal
+        r['efficiency'] = r['speedup_vs_L3'] / ideal
+    result = dict(scene=opts.scene, size=opts.size, openmp=opts.openmp,
+                  tf=scene['tf'], spacing=scene['spacing'],
+                  machine=machine(), runs=results)
+    os.makedirs(opts.results, exist_ok=True)
+    fname = os.path.join(opts.results, 'accuracy_cost_%s_%s.json'
+                         % (opts.scene, opts.size))
+    with open(fname, 'w') as fp:
+        json.dump(result, fp, indent=1)
+    print('accuracy_cost: wrote', fname)
+    print('%-18s %9s %7s %12s %8s %9s %8s %10s' % (
+        'run', 'wall(s)', 'steps', 'part-steps', 'speedup', 'ideal',
+        'effic.', 'iface(mm)'))
+    for r in results:
+        print('%-18s %9.1f %7d %12.4g %8.2f %9.2f %8.2f %10.4f' % (
+            r['label'], r['wall_time'], r['steps'], r['particle_steps'],
+            r['speedup_vs_L3'], r['ideal_speedup'], r['efficiency'],
+            r['error']['interface'] * 1e3))
+    if opts.plot_dir:
+        os.makedirs(opts.plot_dir, exist_ok=True)
+        png = os.path.join(opts.plot_dir, 'accuracy_cost_%s_%s.png'
+                           % (opts.scene, opts.size))
+        plot(result, png)
+        print('accuracy_cost: wrote', png)
+    return result
+
+
+if __name__ == '__main__':
+    main()
