@@ -19,7 +19,8 @@ particle-steps of the run): 1 means the run costs exactly its particle
 count.
 
 Scenes: ``column`` (default; a liquid column collapsing in a gas-filled
-tank, ``pysph_adaptive.testing.BoxScene``; Levels 1/2/3 = 4/2/1 mm) and
+tank, ``pysph_adaptive.testing.BoxScene``; Levels 1/2/3 = 8/4/2 mm; the
+adaptive runs coarsen the gas from 2 to 4 mm) and
 ``wet`` (``examples/drop_impact_wet.py``; Levels 1/2/3 of Table 1).
 
 Usage::
@@ -50,15 +51,26 @@ from pysph.solver.tools import Tool  # noqa: E402
 
 
 class ParticleStepCounter(Tool):
-    """Post-step tool summing the fluid particle count over steps."""
+    """Sums the fluid particle count over steps and times the stepping
+    loop (first pre-step to last post-step): set-up and compilation are
+    not timed."""
 
     def __init__(self, arrays):
         self.arrays = arrays
         self.particle_steps = 0
+        self.wall0 = self.cpu0 = None
+        self.wall = self.cpu = 0.0
+
+    def pre_step(self, solver):
+        if self.wall0 is None:
+            self.wall0 = time.perf_counter()
+            self.cpu0 = time.process_time()
 
     def post_step(self, solver):
         for pa in self.arrays:
             self.particle_steps += pa.get_number_of_particles(real=True)
+        self.wall = time.perf_counter() - self.wall0
+        self.cpu = time.process_time() - self.cpu0
 
 
 # -- scene definitions ---------------------------------------------------------
@@ -67,8 +79,9 @@ def column_scene(size):
     tf = {'tiny': 2e-4, 'quick': 0.04, 'paper': 0.08}[size]
     base = ['--liquid-fraction', 0.6, '--column', 0.35, '--gravity', 9.81,
             '--c-liquid', 20, '--c-gas', 60, '--p-ref', 200, '--tf', tf]
-    # Box 80 mm x 48 mm; Level 1/2/3 = 4/2/1 mm.
-    levels = {1: 4e-3, 2: 2e-3, 3: 1e-3}
+    # Box 80 mm x 48 mm; Level 1/2/3 = 8/4/2 mm.  (At 4/2/1 mm the three
+    # adaptive runs were stopped by the monitors at t = 3-19 ms.)
+    levels = {1: 8e-3, 2: 4e-3, 3: 2e-3}
 
     def lattice(dx):
         return ['--dx', dx, '--nx', int(round(0.08 / dx)),
@@ -76,10 +89,10 @@ def column_scene(size):
     runs = [('uniform L%d' % k, lattice(dx)) for k, dx in sorted(levels.items())]
     for cr in (1.05, 1.1, 1.2):
         runs.append(('adaptive Cr=%g' % cr, lattice(levels[3]) + [
-            '--adaptive', '--cr-gas', cr, '--coarsen', 4,
+            '--adaptive', '--cr-gas', cr, '--coarsen', 2,
             '--band-every', 20]))
     return dict(cls=BoxScene, base=base, runs=runs, extent=(0, 0.08, 0, 0.048),
-                cell=0.25e-3, periodic_x=None, tf=tf, spacing=levels)
+                cell=0.5e-3, periodic_x=None, tf=tf, spacing=levels)
 
 
 def wet_scene(size):
@@ -118,16 +131,18 @@ def run_one(scene, label, args, out, openmp, pfreq):
     common = [str(a) for a in scene['base'] + args]
     if openmp:
         common.append('--openmp')
-    argv = ['-d', out, '-q', '--pfreq', str(pfreq)] + common
-    # Compile first (not timed): a zero-step run of the same set-up.
-    app0 = scene['cls'](fname='warm')
-    app0.run(['-d', out + '_warm', '-q', '--max-steps', '0'] + common)
-    w0, c0 = time.perf_counter(), time.process_time()
-    app.run(argv)
-    wall, cpu = time.perf_counter() - w0, time.process_time() - c0
+    argv = ['-d', out, '-q', '--pfreq', str(pfreq), '--monitor-every',
+            '200'] + common
+    status = 'finished'
+    try:
+        app.run(argv)
+    except SystemExit as exc:          # a monitor stopped a diverging run
+        status = 'stopped by monitor: %s' % exc
+    wall, cpu = counter['tool'].wall, counter['tool'].cpu
     files = get_files(out, 'run')
     snaps = [load(f) for f in files]
-    rec = dict(label=label, args=[str(a) for a in args], wall_time=wall,
+    rec = dict(label=label, status=status, args=[str(a) for a in args],
+               wall_time=wall,
                cpu_time=cpu, steps=int(app.solver.count),
                particle_steps=int(counter['tool'].particle_steps))
     tool = app.adaptivity_tool()

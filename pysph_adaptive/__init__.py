@@ -6,3 +6,4 @@ __version__ = '0.1.0'
 from .kernels import YangKongKernel  # noqa: F401
 from .scene import (SceneEffects, PhaseProperties, default_liquid,  # noqa: F401
                     default_gas, PHASES)
+from .adaptivity import AdaptivePhase  # noqa: F401

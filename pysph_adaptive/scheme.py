@@ -265,14 +265,15 @@ class YangKongScheme(Scheme):
         g = fx.gravity or (0.0, 0.0, 0.0)
 
         eos = [eq.StateEquation(dest=f, sources=None) for f in fluids]
-        groups = [Group(equations=eos, real=False)]
+        groups = [Group(equations=eos, real=False, name='state_equation')]
 
         if solids:
             wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
                                          gx=g[0], gy=g[1], gz=g[2],
                                          p_ref=self.p_ref)
                     for s in solids for f in fluids]
-            groups.append(Group(equations=wall, real=False))
+            groups.append(Group(equations=wall, real=False,
+                                name='wall_pressure'))
 
         forces = []
         for f in fluids:
@@ -325,7 +326,7 @@ class YangKongScheme(Scheme):
             forces.append(eq.TimeStepLimit(
                 dest=f, sources=None, c_acoustic=self.cfl,
                 c_force=self.cfl_force, c_visc=self.cfl_visc))
-        groups.append(Group(equations=forces, real=True))
+        groups.append(Group(equations=forces, real=True, name='forces'))
         return groups
 
     def configure_solver(self, kernel=None, integrator_cls=None,

@@ -32,7 +32,8 @@ class ShepardReinitialisation(Tool):
             from .kernels import shepard_kernel
             eqs = [Group(equations=[ShepardDensity(dest=pa.name,
                                                    sources=[pa.name])],
-                         real=True) for pa in self.arrays]
+                         real=True, name='shepard_' + pa.name)
+                   for pa in self.arrays]
             self._eval = SPHEvaluator(arrays=self.arrays, equations=eqs,
                                       dim=self.dim,
                                       kernel=shepard_kernel(self.dim))

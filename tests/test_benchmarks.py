@@ -1,0 +1,32 @@
+"""The accuracy-cost benchmark machinery on a tiny case (a few steps), so it
+cannot rot.  Timings are recorded, never asserted."""
+import json
+import os
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, 'benchmarks'))
+
+
+def test_accuracy_cost_tiny(tmp_path):
+    import accuracy_cost
+    result = accuracy_cost.main(['--tiny', '--only', 'uniform L1,adaptive '
+                                 'Cr=1.2', '--results', str(tmp_path),
+                                 '--plot-dir', str(tmp_path)])
+    fname = tmp_path / 'accuracy_cost_column_tiny.json'
+    saved = json.loads(fname.read_text())
+    assert [r['label'] for r in saved['runs']] == [
+        'uniform L3', 'uniform L1', 'adaptive Cr=1.2']
+    runs = {r['label']: r for r in result['runs']}
+    assert runs['uniform L3']['error']['interface'] == 0.0
+    # Level 1 (4 mm) differs from Level 3 (1 mm) even after a few steps.
+    assert runs['uniform L1']['error']['interface'] > 1e-4
+    for r in result['runs']:
+        assert r['particle_steps'] > 0 and r['steps'] > 0
+        assert abs(r['mass_drift_liquid']) < 1e-12
+        assert abs(r['mass_drift_gas']) < 1e-12
+    ad = runs['adaptive Cr=1.2']
+    assert ad['particle_steps'] < runs['uniform L3']['particle_steps']
+    assert 0 < ad['RN_gas']['mean'] < 1
+    assert 'cpus' in saved['machine']
+    assert (tmp_path / 'accuracy_cost_column_tiny.png').exists()
