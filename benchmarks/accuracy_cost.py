@@ -12,6 +12,9 @@ phase, splits and merges, and the error against Level 3:
   grid, :mod:`pysph_adaptive.metrics`), averaged over the compared times;
 * ``front``: relative error of the scene's measured quantity (the surge
   front position for ``column``);
+* ``perimeter_ratio``: interface length over Level 3's on the same grid
+  (above 1: a rougher, noisier interface; used for Eq. 8 vs Eq. 9 with
+  ``--h-compare``);
 * mass drift per phase (relative).
 
 Efficiency = (speed-up vs Level 3) / (particle-steps of Level 3 /
@@ -174,12 +177,12 @@ def front_position(arrays):
 
 
 def errors(scene, snaps, ref_snaps):
-    from pysph_adaptive.metrics import (grid, liquid_mask,
+    from pysph_adaptive.metrics import (grid, interface_length, liquid_mask,
                                         mean_interface_distance)
     x0, x1, y0, y1 = scene['extent']
     gx, gy = grid(x0, x1, y0, y1, scene['cell'])
     by_t = {round(s['solver_data']['t'], 12): s for s in snaps}
-    dist, front = [], []
+    dist, front, rough = [], [], []
     for ref in ref_snaps[1:]:
         t = round(ref['solver_data']['t'], 12)
         if t not in by_t:
@@ -188,11 +191,15 @@ def errors(scene, snaps, ref_snaps):
         ma = liquid_mask(a['liquid'], gx, gy, scene['periodic_x'])
         mr = liquid_mask(r['liquid'], gx, gy, scene['periodic_x'])
         dist.append(mean_interface_distance(ma, mr, scene['cell']))
+        rough.append(interface_length(ma, 1.0) /
+                     max(interface_length(mr, 1.0), 1.0))
         fr = front_position(r)
         front.append(abs(front_position(a) - fr) / max(fr, 1e-30))
     return dict(interface=float(np.mean(dist)) if dist else float('nan'),
                 interface_final=float(dist[-1]) if dist else float('nan'),
                 front=float(np.mean(front)) if front else float('nan'),
+                perimeter_ratio=float(np.mean(rough)) if rough else
+                float('nan'),
                 compared_times=len(dist))
 
 
@@ -251,6 +258,9 @@ def main(argv=None):
     p.add_argument('--openmp', action='store_true')
     p.add_argument('--only', default=None,
                    help='comma-separated labels to run (default: all)')
+    p.add_argument('--h-compare', action='store_true',
+                   help='also run adaptive C_r = 1.1 with the Eq. (8) '
+                   'h-update (interface noise, Figs. 8-9)')
     p.add_argument('--outputs', type=int, default=4,
                    help='number of compared times (default 4)')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
@@ -259,7 +269,10 @@ def main(argv=None):
     opts.size = opts.size or 'quick'
     scene = SCENES[opts.scene](opts.size)
     work = tempfile.mkdtemp(prefix='accuracy_cost_')
-    runs = scene['runs']
+    runs = list(scene['runs'])
+    if opts.h_compare:
+        base = dict(runs)['adaptive Cr=1.1']
+        runs.append(('adaptive Cr=1.1 eq8', base + ['--h-update', 'eq8']))
     if opts.only:
         keep = opts.only.split(',')
         runs = [r for r in runs if r[0] in keep or r[0].startswith('uniform L3')]
