@@ -12,6 +12,17 @@ from drop_impact_wet import DropImpactWet
     (['--c-gas', '0'], 'gas: sound speed c must be > 0'),
     (['--rep-eps', '1.2'], 'eps'),
     (['--U0=-5'], 'U0'),
+    (['--cr-gas', '1.5'], r'cr-gas .* \[1, 1.2\]'),
+    (['--cr-liquid', '0.9'], r'cr-liquid .* \[1, 1.2\]'),
+    (['--gamma-s', '1.3'], 'gamma_s must be > 2 gamma_m'),
+    (['--gamma-m', '1.0'], r'gamma_m .* \(0, 1\)'),
+    (['--split-lambda', '0.8'], r'lam .* \[0.5, 0.7\]'),
+    (['--band-k', '0'], 'band_k .* > 0'),
+    (['--band-every', '0'], 'band_every must be an integer >= 1'),
+    (['--coarsest-level', '5'], 'coarsest-level must be one of'),
+    (['--output-at-times', '1.0'], r'output-at-times must lie in \(0, tf'),
+    (['--max-speed', '0'], 'max-speed must be > 0'),
+    (['--neighbour-count', 'exact'], 'invalid choice'),
 ])
 def test_drop_impact_rejects_bad_input(tmp_path, capsys, args, match):
     app = DropImpactWet()
