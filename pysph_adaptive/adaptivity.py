@@ -239,8 +239,6 @@ def reference_mass(rho_ref, ds, dim):
 # ---------------------------------------------------------------------------
 #: Properties that scale with the particle's length when it splits/merges.
 LENGTH_PROPS = ('h', 'h_new')
-#: Properties added (not averaged) when two particles merge.
-ADDITIVE_PROPS = ('m',)
 #: Properties kept from the particle that keeps its identity on a merge.
 KEEPER_PROPS = ('uid', 'gid', 'pid', 'tag', 'split_axis', 'ds_ref')
 #: Position properties (mass-weighted, with periodic minimum image).
@@ -473,7 +471,6 @@ class AdaptiveResolution(Tool):
         self.tool_time = 0.0
         self._loop_start = None
         self._loop_last = None
-        self.events_last = 0
         self.event_history = []
         self.records = []
         uids = [pa.uid for pa in self.arrays.values() if len(pa.uid)]
@@ -604,7 +601,6 @@ class AdaptiveResolution(Tool):
             events = self.adapt()
             if events:
                 self.rebuild_nnps()
-        self.events_last = events
         self.event_history.append((step, events))
         self._loop_last = time.perf_counter()
         self.tool_time += self._loop_last - t0

@@ -163,16 +163,10 @@ class TwoPhaseApplication(Application):
                                 self.scene_phase_props().items()
                                 if ph in self.effects.phases}
             o = self.options
-            if o.max_speed is not None and not o.max_speed > 0:
-                raise ValueError('max-speed must be > 0 m/s, got %r'
-                                 % o.max_speed)
-            for ph, tol in zip(('liquid', 'gas'), o.max_density_error):
-                if not tol > 0:
-                    raise ValueError('max-density-error of the %s must be > '
-                                     '0, got %r' % (ph, tol))
-            if o.monitor_every is not None and not o.monitor_every >= 1:
-                raise ValueError('monitor-every must be an integer >= 1 '
-                                 '(steps), got %r' % o.monitor_every)
+            from .monitors import check_settings
+            check_settings(o.max_speed, dict(zip(('liquid', 'gas'),
+                                                 o.max_density_error)),
+                           o.monitor_every)
             self.scheme.configure(
                 effects=self.effects, phase_props=self.phase_props,
                 p_ref=o.p_ref, chi=o.chi, zeta=o.zeta, eps=o.rep_eps,
@@ -214,14 +208,15 @@ class TwoPhaseApplication(Application):
                 band_k=o.band_k).validate(ph)
         return specs
 
+    def _tool(self, cls):
+        """The run's tool of class ``cls``, or ``None``."""
+        return next((t for t in self.tools if isinstance(t, cls)), None)
+
     def adaptivity_tool(self):
         """The :class:`~pysph_adaptive.adaptivity.AdaptiveResolution` tool
         of the run, or ``None``."""
         from .adaptivity import AdaptiveResolution
-        for tool in self.tools:
-            if isinstance(tool, AdaptiveResolution):
-                return tool
-        return None
+        return self._tool(AdaptiveResolution)
 
     def _fail(self, msg):
         """Stop with a clear one-line message, before any compile."""
@@ -271,24 +266,19 @@ class TwoPhaseApplication(Application):
             if max_speed is None:
                 max_speed = SPEED_FACTOR * self.reference_speed()
             tol = dict(zip(('liquid', 'gas'), o.max_density_error))
-            try:
-                tools.append(StabilityMonitor(
-                    self, {ph: pp.rho_ref for ph, pp in
-                           self.phase_props.items()},
-                    {ph: tol[ph] for ph in self.phase_props},
-                    max_speed, bounds=self.fluid_bounds(),
-                    every=o.monitor_every, dim=self.scheme.dim,
-                    margin=0.5 * getattr(self, 'dx', 0.0)))
-            except ValueError as exc:
-                self._fail(str(exc))
+            tools.append(StabilityMonitor(
+                self, {ph: pp.rho_ref for ph, pp in self.phase_props.items()},
+                {ph: tol[ph] for ph in self.phase_props},
+                max_speed, bounds=self.fluid_bounds(),
+                every=o.monitor_every, dim=self.scheme.dim,
+                margin=0.5 * getattr(self, 'dx', 0.0)))
         return tools
 
     def stability_monitor(self):
+        """The :class:`~pysph_adaptive.monitors.StabilityMonitor`, or
+        ``None`` (``--no-monitor``)."""
         from .monitors import StabilityMonitor
-        for tool in self.tools:
-            if isinstance(tool, StabilityMonitor):
-                return tool
-        return None
+        return self._tool(StabilityMonitor)
 
     def create_nnps(self):
         return None
@@ -303,7 +293,8 @@ class TwoPhaseApplication(Application):
         extra = ''
         tool = self.adaptivity_tool()
         if tool is not None:
-            tool.record(self.solver.t, self.solver.count)
+            if tool.records[-1]['step'] != self.solver.count:
+                tool.record(self.solver.t, self.solver.count)
             tool.write()
             extra = (', %d splits, %d merges, adaptivity %.1f%% of the stepping time'
                      % (tool.n_split, tool.n_merge, 100.0 * tool.share))

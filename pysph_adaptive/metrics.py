@@ -56,9 +56,11 @@ def colour_function(x, y, m, rho, h, gx, gy, box_x=None):
 
 
 def liquid_mask(pa_like, gx, gy, box_x=None):
-    """Boolean grid of the liquid region (colour function > 1/2)."""
-    get = (lambda k: pa_like.get(k)) if hasattr(pa_like, 'get') and \
-        not isinstance(pa_like, dict) else (lambda k: pa_like[k])
+    """Boolean grid of the liquid region (colour function > 1/2).
+
+    ``pa_like`` is a ParticleArray or a dict of arrays (both have ``get``).
+    """
+    get = pa_like.get
     c = colour_function(get('x'), get('y'), get('m'), get('rho'), get('h'),
                         gx, gy, box_x)
     return (c > 0.5).reshape(np.shape(gx))

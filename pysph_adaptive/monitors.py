@@ -37,6 +37,19 @@ EXIT_STATUS = 3
 CHECKED_PROPS = ('x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h')
 
 
+def check_settings(max_speed, max_density_error, every):
+    """Validate monitor limits (before any compile); raises ``ValueError``
+    naming the option.  ``max_speed`` may be ``None`` (scene default)."""
+    _check(max_speed is None or max_speed > 0,
+           "max-speed must be > 0 m/s, got %r" % (max_speed,))
+    for ph, tol in max_density_error.items():
+        _check(tol > 0, "max-density-error of the %s must be > 0, got %r"
+               % (ph, tol))
+    _check(every is None or (int(every) == every and every >= 1),
+           "monitor-every must be an integer >= 1 (steps), got %r"
+           % (every,))
+
+
 class StabilityViolation(SystemExit):
     """Raised (as a ``SystemExit`` with status 3) when a check fails."""
 
@@ -81,16 +94,10 @@ class StabilityMonitor(Tool):
                  bounds=None, max_mixed_fraction=0.02,
                  count_bounds=(0.05, 20.0), every=None, dim=2,
                  margin=0.0):
-        _check(max_speed > 0, "max_speed must be > 0 m/s, got %r"
-               % (max_speed,))
-        for ph, tol in max_density_error.items():
-            _check(tol > 0, "max_density_error[%r] must be > 0, got %r"
-                   % (ph, tol))
+        _check(max_speed is not None, "max_speed must be given (m/s)")
+        check_settings(max_speed, max_density_error, every)
         _check(0 <= max_mixed_fraction <= 1, "max_mixed_fraction must be in "
                "[0, 1], got %r" % (max_mixed_fraction,))
-        _check(every is None or (int(every) == every and every >= 1),
-               "monitor interval must be None (each output) or an integer "
-               ">= 1, got %r" % (every,))
         self.app = app
         self.rho_ref = dict(rho_ref)
         self.max_density_error = dict(max_density_error)
@@ -101,7 +108,7 @@ class StabilityMonitor(Tool):
         self.count_bounds = count_bounds
         self.every = every
         self.dim = dim
-        self.arrays = [pa for pa in app.particles]
+        self.arrays = list(app.particles)
         self.fluids = [pa for pa in self.arrays if pa.name in self.rho_ref]
         self.mass0 = {pa.name: float(np.sum(pa.m)) for pa in self.fluids}
         self.count0 = {pa.name: pa.get_number_of_particles(real=True)
