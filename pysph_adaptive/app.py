@@ -33,6 +33,16 @@ class TwoPhaseApplication(Application):
 
     #: Scene defaults; subclasses override entries.
     defaults = dict(c_liquid=100.0, c_gas=100.0, p_ref=1.0e4, tf=1e-3)
+    #: Option values of ``--paper`` (the paper's resolution and end time),
+    #: by option ``dest``; applied where the option was left at its default.
+    paper = {}
+    #: Times of the paper's figures (s): written as outputs and plotted.
+    figure_times = ()
+    #: Plot units: (factor, name) for lengths and times.
+    length_unit = (1e3, 'mm')
+    time_unit = (1e3, 'ms')
+    #: Title of the scene's plots.
+    title = ''
 
     # -- to be provided by scenes ---------------------------------------
     def scene_effects(self):
@@ -146,6 +156,12 @@ class TwoPhaseApplication(Application):
                            metavar=('LIQUID', 'GAS'), help='Monitor: largest'
                            ' allowed |rho - rho_r| / rho_r per phase '
                            '(default %(default)s).')
+        group.add_argument('--paper', action='store_true', dest='paper',
+                           help="The paper's resolution and end time (%s); "
+                           "options given explicitly win." % (
+                               ', '.join('%s=%s' % kv for kv in
+                                         sorted(self.paper.items()))
+                               or 'as the quick default'))
         add_bool_argument(group, 'repulsion', dest='repulsion',
                           help='Use the repulsion of Eq. (15).', default=True)
         add_bool_argument(group, 'viscosity', dest='viscosity',
@@ -156,6 +172,11 @@ class TwoPhaseApplication(Application):
         """Scene-specific options."""
 
     def consume_user_options(self):
+        o = self.options
+        if o.paper:
+            for key, val in self.paper.items():
+                if getattr(o, key) == self.arg_parse.get_default(key):
+                    setattr(o, key, val)
         try:
             self.consume_scene_options()
             self.effects = self.scene_effects()
@@ -238,6 +259,8 @@ class TwoPhaseApplication(Application):
         if any(not 0 < t <= tf for t in times):
             self._fail('output-at-times must lie in (0, tf = %g] s, got %r'
                        % (tf, times))
+        if not self.options.output_at_times:
+            times = [t for t in self.figure_times if 0 < t <= tf]
         self.scheme.configure_solver(tf=tf, dt=self.initial_dt(),
                                      pfreq=self.default_pfreq(),
                                      output_at_times=times)
@@ -283,6 +306,101 @@ class TwoPhaseApplication(Application):
     def create_nnps(self):
         return None
 
+    # -- results ----------------------------------------------------------
+    def measure(self, arrays, t):
+        """The scene's measured quantities at one output, ``{name: value}``
+        (NaN where undefined, e.g. a crown before the impact)."""
+        return {}
+
+    def measure_label(self):
+        """Axis label of the measured quantities' plot."""
+        return ''
+
+    def output_series(self):
+        """Load every output file; returns ``(times, files)``."""
+        from pysph.solver.utils import load
+        files = list(self.output_files)
+        times = [load(f)['solver_data']['t'] for f in files]
+        return times, files
+
+    def post_process(self, info_fname):
+        """Write the scene's results and pictures to the output directory:
+
+        * ``<name>.png`` particles by phase at the last output and
+          ``<name>_spacing.png`` by particle spacing;
+        * ``<name>_snapshots.png`` at the paper's figure times (nearest
+          outputs);
+        * ``<name>_RN.png`` the relative particle number (adaptive runs);
+        * ``<name>_measured.png`` and ``results.json``: the measured
+          quantities of :meth:`measure` at every output, the run summary
+          and, for adaptive runs, R_N(t) per phase.
+        """
+        import json
+        import os
+        from pysph.solver.utils import load
+        files = self.output_files
+        if not files:
+            return
+        name = os.path.splitext(os.path.basename(self.fname))[0]
+        out = lambda suffix: os.path.join(self.output_dir, name + suffix)
+        ls, lu = self.length_unit
+        ts, tu = self.time_unit
+        rho_ref = {ph: pp.rho_ref for ph, pp in self.phase_props.items()}
+        times, meas, snaps = [], {}, []
+        wanted = [t for t in self.figure_times]
+        for f in files:
+            data = load(f)
+            t = float(data['solver_data']['t'])
+            times.append(t)
+            for key, val in self.measure(data['arrays'], t).items():
+                meas.setdefault(key, []).append(float(val))
+        for tw in wanted:
+            k = int(np.argmin(np.abs(np.asarray(times) - tw)))
+            if abs(times[k] - tw) <= 0.05 * max(tw, 1e-300) and \
+                    all(times[k] != t for t, _ in snaps):
+                snaps.append((times[k], load(files[k])['arrays']))
+        last = load(files[-1])
+        written = []
+        plot_phases(out('.png'), last['arrays'], rho_ref=rho_ref, scale=ls,
+                    unit=lu, title='%s, t = %.4g %s, dx = %.3g %s' % (
+                        self.title, times[-1] * ts, tu,
+                        getattr(self, 'dx', 0) * ls, lu))
+        written.append(out('.png'))
+        plot_spacing(out('_spacing.png'), last['arrays'], rho_ref,
+                     self.scheme.dim, scale=ls, unit=lu,
+                     title='Particle spacing, t = %.4g %s' % (times[-1] * ts,
+                                                              tu))
+        written.append(out('_spacing.png'))
+        if snaps:
+            plot_snapshots(out('_snapshots.png'), snaps, rho_ref,
+                           self.scheme.dim, ls, lu, ts, tu, self.title)
+            written.append(out('_snapshots.png'))
+        results = dict(scene=self.__class__.__name__, t=times,
+                       measured=meas, options={
+                           k: v for k, v in vars(self.options).items()
+                           if isinstance(v, (int, float, str, bool,
+                                             type(None)))})
+        summary = getattr(self, 'summary', None)
+        if summary:
+            results['summary'] = summary
+        res = os.path.join(self.output_dir, 'results.npz')
+        if os.path.exists(res):
+            series = dict(np.load(res))
+            results['adaptivity'] = {k: v.tolist() for k, v in
+                                     series.items() if v.ndim == 1}
+            plot_relative_number(out('_RN.png'), series, ts, tu,
+                                 'Relative particle number vs uniform finest')
+            written.append(out('_RN.png'))
+        if meas:
+            plot_series(out('_measured.png'), times, meas,
+                        self.measure_label(), ts, tu, self.title)
+            written.append(out('_measured.png'))
+        with open(os.path.join(self.output_dir, 'results.json'), 'w') as fp:
+            json.dump(results, fp, indent=1)
+        written.append(os.path.join(self.output_dir, 'results.json'))
+        for fname in written:
+            print('pysph_adaptive: wrote', fname)
+
     # -- run summary ----------------------------------------------------
     def run(self, argv=None):
         t0 = time.perf_counter()
@@ -298,6 +416,8 @@ class TwoPhaseApplication(Application):
             tool.write()
             extra = (', %d splits, %d merges, adaptivity %.1f%% of the stepping time'
                      % (tool.n_split, tool.n_merge, 100.0 * tool.share))
+        self.summary = dict(t=float(self.solver.t), steps=int(self.solver.count),
+                            particles=counts, wall_time=self.wall_time)
         print('pysph_adaptive: %s done: t = %.4g s, %d steps, particles %s, '
               'wall time %.1f s%s' % (self.__class__.__name__, self.solver.t,
                                       self.solver.count, counts,
@@ -305,31 +425,121 @@ class TwoPhaseApplication(Application):
 
 
 def phase_colours():
-    return {'liquid': '#1f5fbf', 'gas': '#d9d9d9', 'wall': '#333333'}
+    return {'liquid': '#1f5fbf', 'gas': '#d9d9d9', 'wall': '#333333',
+            'cylinder': '#b03a2e', 'gate': '#7d3c98'}
 
 
-def plot_phases(fname, arrays, title='', scale=1e3, unit='mm'):
-    """Write a PNG of the particles coloured by phase."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+def _marker_size(spacing, extent, width_pt=700.0):
+    """Scatter marker area (pt^2) of a particle of ``spacing`` in a panel
+    ``width_pt`` points wide showing ``extent`` metres."""
+    return np.maximum(0.05, (width_pt * np.asarray(spacing) /
+                             max(extent, 1e-300))**2)
+
+
+def _spacings(pa, rho_ref=None, dim=2):
+    if rho_ref is not None:
+        return (pa.get('m') / rho_ref) ** (1.0 / dim)
+    return pa.get('h') / 1.5
+
+
+def _extent(arrays):
+    xs = [pa.get('x') for pa in arrays.values() if len(pa.get('x'))]
+    if not xs:
+        return 1.0
+    x = np.concatenate(xs)
+    return float(x.max() - x.min()) or 1.0
+
+
+def draw_phases(ax, arrays, rho_ref, scale=1e3, width_pt=600.0):
+    """Scatter the particles of ``arrays`` on ``ax`` coloured by phase."""
     colours = phase_colours()
-    fig, ax = plt.subplots(figsize=(10, 5.5))
+    extent = _extent(arrays)
     order = [n for n in ('gas', 'liquid') if n in arrays] + \
         [n for n in arrays if n not in ('gas', 'liquid')]
     for name in order:
         pa = arrays[name]
-        x = pa.get('x') * scale
-        y = pa.get('y') * scale
-        h = pa.get('h') * scale
-        size = max(0.2, 2.0 * float(np.median(h)) * 72 / 25.4 * 3) if len(h) else 1
-        ax.scatter(x, y, s=size, c=colours.get(name, '#aa5500'), lw=0,
+        x = pa.get('x')
+        if not len(x):
+            continue
+        ds = float(np.median(_spacings(pa, rho_ref.get(name))))
+        ax.scatter(x * scale, pa.get('y') * scale,
+                   s=_marker_size(ds, extent, width_pt),
+                   c=colours.get(name, '#aa5500'), lw=0,
                    label='%s (%d)' % (name, len(x)))
     ax.set_aspect('equal')
+
+
+def draw_spacing(ax, arrays, rho_ref, dim=2, scale=1e3, norm=None,
+                 width_pt=600.0):
+    """Scatter the fluid particles coloured by their spacing
+    :math:`(m/\rho_r)^{1/d}` (like Fig. 7); solids in grey.  Returns the
+    scatter (for a colour bar) or ``None``."""
+    from matplotlib.colors import LogNorm
+    extent = _extent(arrays)
+    xs, ys, ds = [], [], []
+    for name, pa in arrays.items():
+        if name not in rho_ref:
+            if len(pa.get('x')):
+                ax.scatter(pa.get('x') * scale, pa.get('y') * scale,
+                           s=_marker_size(float(np.median(_spacings(pa))),
+                                          extent, width_pt),
+                           c='#777777', lw=0)
+            continue
+        xs.append(pa.get('x'))
+        ys.append(pa.get('y'))
+        ds.append(_spacings(pa, rho_ref[name], dim))
+    ax.set_aspect('equal')
+    if not xs or not sum(len(a) for a in xs):
+        return None
+    x, y, d = (np.concatenate(a) for a in (xs, ys, ds))
+    if norm is None:
+        norm = LogNorm(vmin=d.min(), vmax=max(d.max(), d.min() * 1.0001))
+    return ax.scatter(x * scale, y * scale, s=_marker_size(d, extent,
+                                                          width_pt),
+                      c=d * scale, cmap='viridis', lw=0,
+                      norm=LogNorm(vmin=norm.vmin * scale,
+                                   vmax=norm.vmax * scale))
+
+
+def _aspect(arrays):
+    """Height over width of the region the particles of ``arrays`` fill."""
+    pts = [(pa.get('x'), pa.get('y')) for pa in arrays.values()
+           if len(pa.get('x'))]
+    if not pts:
+        return 0.5
+    x = np.concatenate([p[0] for p in pts])
+    y = np.concatenate([p[1] for p in pts])
+    return float(np.clip((np.ptp(y) or 1.0) / (np.ptp(x) or 1.0), 0.2, 2.0))
+
+
+def _figure(ncols=1, nrows=1, aspect=0.5, panel_width=None):
+    """A figure of ``nrows x ncols`` panels of height/width ``aspect``."""
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    if panel_width is None:
+        panel_width = 9.0 if ncols == 1 else max(3.0, 14.0 / ncols)
+    fig, axes = plt.subplots(nrows, ncols, squeeze=False,
+                             figsize=(panel_width * ncols + 1.5,
+                                      panel_width * aspect * nrows + 1.2))
+    return plt, fig, axes
+
+
+def _legend(ax):
+    leg = ax.legend(loc='upper right', fontsize=8)
+    for handle in getattr(leg, 'legend_handles', []):
+        handle.set_sizes([20.0])
+
+
+def plot_phases(fname, arrays, title='', scale=1e3, unit='mm', rho_ref=None):
+    """Write a PNG of the particles coloured by phase."""
+    plt, fig, axes = _figure(aspect=_aspect(arrays))
+    ax = axes[0, 0]
+    draw_phases(ax, arrays, rho_ref or {}, scale)
     ax.set_xlabel('x (%s)' % unit)
     ax.set_ylabel('y (%s)' % unit)
     ax.set_title(title)
-    ax.legend(loc='upper right', markerscale=6, fontsize=8)
+    _legend(ax)
     fig.tight_layout()
     fig.savefig(fname, dpi=150)
     plt.close(fig)
@@ -338,31 +548,65 @@ def plot_phases(fname, arrays, title='', scale=1e3, unit='mm'):
 def plot_spacing(fname, arrays, rho_ref, dim=2, title='', scale=1e3,
                  unit='mm'):
     """Write a PNG of the fluid particles coloured by their spacing
-    :math:`(m/\\rho_r)^{1/d}` (like Fig. 7 of the paper)."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import LogNorm
-    fig, ax = plt.subplots(figsize=(10, 5.5))
-    xs, ys, ds = [], [], []
-    for name, pa in arrays.items():
-        if name not in rho_ref:
-            continue
-        xs.append(pa.get('x') * scale)
-        ys.append(pa.get('y') * scale)
-        ds.append((pa.get('m') / rho_ref[name]) ** (1.0 / dim) * scale)
-    if not xs:
-        plt.close(fig)
-        return
-    x, y, d = (np.concatenate(a) for a in (xs, ys, ds))
-    vmin, vmax = d.min(), max(d.max(), d.min() * 1.0001)
-    sc = ax.scatter(x, y, s=0.6, c=d, cmap='viridis', lw=0,
-                    norm=LogNorm(vmin=vmin, vmax=vmax))
-    fig.colorbar(sc, ax=ax, label='particle spacing (%s)' % unit,
-                 shrink=0.8)
-    ax.set_aspect('equal')
+    :math:`(m/\rho_r)^{1/d}` (like Fig. 7 of the paper)."""
+    plt, fig, axes = _figure(aspect=_aspect(arrays))
+    ax = axes[0, 0]
+    sc = draw_spacing(ax, arrays, rho_ref, dim, scale)
+    if sc is not None:
+        fig.colorbar(sc, ax=ax, label='particle spacing (%s)' % unit,
+                     shrink=0.8)
     ax.set_xlabel('x (%s)' % unit)
     ax.set_ylabel('y (%s)' % unit)
+    ax.set_title(title)
+    fig.tight_layout()
+    fig.savefig(fname, dpi=150)
+    plt.close(fig)
+
+
+def plot_snapshots(fname, snapshots, rho_ref, dim=2, scale=1e3, unit='mm',
+                   time_scale=1e3, time_unit='ms', title=''):
+    """Write a PNG with one column per snapshot ``(t, arrays)``: particles
+    by phase (top) and by spacing (bottom), like the paper's figures."""
+    from matplotlib.colors import LogNorm
+    if not snapshots:
+        return
+    ds_all = np.concatenate([_spacings(pa, rho_ref[n], dim)
+                             for _, arrays in snapshots
+                             for n, pa in arrays.items() if n in rho_ref])
+    norm = LogNorm(vmin=ds_all.min(), vmax=max(ds_all.max(),
+                                               ds_all.min() * 1.0001))
+    plt, fig, axes = _figure(len(snapshots), 2,
+                             aspect=_aspect(snapshots[0][1]))
+    width_pt = 72.0 * (fig.get_size_inches()[0] - 1.5) / len(snapshots)
+    sc = None
+    for col, (t, arrays) in enumerate(snapshots):
+        draw_phases(axes[0, col], arrays, rho_ref, scale, width_pt)
+        axes[0, col].set_title('t = %.3g %s' % (t * time_scale, time_unit))
+        out = draw_spacing(axes[1, col], arrays, rho_ref, dim, scale, norm,
+                           width_pt)
+        sc = out if out is not None else sc
+        axes[1, col].set_xlabel('x (%s)' % unit)
+    axes[0, 0].set_ylabel('y (%s)' % unit)
+    axes[1, 0].set_ylabel('y (%s)' % unit)
+    if sc is not None:
+        fig.colorbar(sc, ax=list(axes[1, :]), label='particle spacing (%s)'
+                     % unit, shrink=0.8)
+    fig.suptitle(title)
+    fig.savefig(fname, dpi=130)
+    plt.close(fig)
+
+
+def plot_series(fname, t, series, ylabel, time_scale=1e3, time_unit='ms',
+                title=''):
+    """Write a PNG of time series ``{label: values}`` against ``t``."""
+    plt, fig, axes = _figure(aspect=0.5, panel_width=6.0)
+    ax = axes[0, 0]
+    for label, vals in series.items():
+        ax.plot(np.asarray(t) * time_scale, vals, '.-', label=label)
+    ax.set_xlabel('t (%s)' % time_unit)
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend()
     ax.set_title(title)
     fig.tight_layout()
     fig.savefig(fname, dpi=150)
@@ -372,20 +616,7 @@ def plot_spacing(fname, arrays, rho_ref, dim=2, title='', scale=1e3,
 def plot_relative_number(fname, series, scale=1e3, unit='ms', title=''):
     """Write a PNG of the relative particle number R_N(t) of Eq. (30) per
     phase (like Fig. 11), from an adaptivity tool's ``series()``."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6, 4))
-    for key in sorted(series):
-        if key.startswith('RN_'):
-            ax.plot(series['t'] * scale, 100 * series[key], '.-',
-                    label=key[3:])
-    ax.set_xlabel('t (%s)' % unit)
-    ax.set_ylabel('R_N = N / N_finest uniform (%)')
-    ax.set_ylim(bottom=0)
-    ax.grid(alpha=0.3)
-    ax.legend()
-    ax.set_title(title)
-    fig.tight_layout()
-    fig.savefig(fname, dpi=150)
-    plt.close(fig)
+    rn = {key[3:]: 100 * series[key] for key in sorted(series)
+          if key.startswith('RN_')}
+    plot_series(fname, series['t'], rn, 'R_N = N / N_finest uniform (%)',
+                scale, unit, title)

@@ -212,6 +212,69 @@ class MomentumPressureSolid(Equation):
         d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
 
 
+class FluidPressureForceOnSolid(Equation):
+    r"""**Pressure force of one phase on a solid particle** -- the reaction
+    of :class:`MomentumPressureSolid` (Eq. (12) of Yang & Kong with the wall
+    pressure of [Adami2012]_).
+
+    .. math:: \mathbf{F}_w \mathrel{+}= -\sum_{f \in k} m_f V_w
+              \frac{p_f + p_w^{(k)}}{\rho_f} \nabla_w \bar W_{wf}
+
+    Each pair gives the solid exactly minus what it gives the fluid, so
+    fluid plus body conserve momentum to round-off.  The force goes to
+    ``fx, fy, fz``; :class:`RigidBodyAcceleration` sums it over the body.
+    Viscous stresses on the body are left out: at the Reynolds numbers of
+    the water-entry case (about 3e5) they are below 0.1 % of the pressure
+    force.
+    """
+
+    def __init__(self, dest, sources, slot=0):
+        self.slot = slot
+        super(FluidPressureForceOnSolid, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_fx, d_fy, d_fz):
+        d_fx[d_idx] = 0.0
+        d_fy[d_idx] = 0.0
+        d_fz[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_V, d_pw0, d_pw1, s_m, s_p, s_rho, d_fx,
+             d_fy, d_fz, DWI, DWJ):
+        if self.slot == 0:
+            pw = d_pw0[d_idx]
+        else:
+            pw = d_pw1[d_idx]
+        fac = -0.5 * s_m[s_idx] * d_V[d_idx] * (s_p[s_idx] + pw) / s_rho[s_idx]  # Eq. (12)
+        d_fx[d_idx] += fac * (DWI[0] + DWJ[0])
+        d_fy[d_idx] += fac * (DWI[1] + DWJ[1])
+        d_fz[d_idx] += fac * (DWI[2] + DWJ[2])
+
+
+class RigidBodyAcceleration(Equation):
+    r"""**Rigid-body translation under fluid force and gravity.**
+
+    .. math:: \mathbf{a}_b = \frac{1}{M_b} \sum_{w \in b} \mathbf{F}_w
+              + \mathbf{g}
+
+    set on every particle of the body (``abx, aby, abz``); ``M_b`` is the
+    array constant ``body_mass``.  Translation only: the body of the
+    water-entry case is a circular cylinder, on which pressure exerts no
+    torque about its centre.  The sum is a vectorised reduction over the
+    body's particles, done once per evaluation.
+    """
+
+    def __init__(self, dest, sources=None, gx=0.0, gy=0.0, gz=0.0):
+        self.gx = gx
+        self.gy = gy
+        self.gz = gz
+        super(RigidBodyAcceleration, self).__init__(dest, sources)
+
+    def reduce(self, dst, t, dt):
+        mass = dst.body_mass[0]
+        dst.abx[:] = dst.fx.sum() / mass + self.gx
+        dst.aby[:] = dst.fy.sum() / mass + self.gy
+        dst.abz[:] = dst.fz.sum() / mass + self.gz
+
+
 class SolidWallPressure(Equation):
     r"""**Wall pressure seen by one phase** -- [Adami2012]_ Eq. (27).
 

@@ -93,3 +93,40 @@ class PrescribedMotionStep(IntegratorStep):
         d_x[d_idx] = d_x0[d_idx] + dt * d_u[d_idx]
         d_y[d_idx] = d_y0[d_idx] + dt * d_v[d_idx]
         d_z[d_idx] = d_z0[d_idx] + dt * d_w[d_idx]
+
+
+class RigidTranslationStep(IntegratorStep):
+    """Predictor-corrector step of a rigid body's particles under the body
+    acceleration ``abx, aby, abz`` of
+    :class:`~pysph_adaptive.equations.RigidBodyAcceleration`.  Every
+    particle of the body gets the same acceleration, so the body stays
+    rigid."""
+
+    def initialize(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+                   d_w0, d_u, d_v, d_w):
+        d_x0[d_idx] = d_x[d_idx]
+        d_y0[d_idx] = d_y[d_idx]
+        d_z0[d_idx] = d_z[d_idx]
+        d_u0[d_idx] = d_u[d_idx]
+        d_v0[d_idx] = d_v[d_idx]
+        d_w0[d_idx] = d_w[d_idx]
+
+    def stage1(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_abx, d_aby, d_abz, dt):
+        dtb2 = 0.5 * dt
+        d_u[d_idx] = d_u0[d_idx] + dtb2 * d_abx[d_idx]
+        d_v[d_idx] = d_v0[d_idx] + dtb2 * d_aby[d_idx]
+        d_w[d_idx] = d_w0[d_idx] + dtb2 * d_abz[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * d_u[d_idx]
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * d_v[d_idx]
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * d_w[d_idx]
+
+    def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_abx, d_aby, d_abz, dt):
+        dtb2 = 0.5 * dt
+        d_u[d_idx] = d_u0[d_idx] + dt * d_abx[d_idx]
+        d_v[d_idx] = d_v0[d_idx] + dt * d_aby[d_idx]
+        d_w[d_idx] = d_w0[d_idx] + dt * d_abz[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * (d_u0[d_idx] + d_u[d_idx])
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * (d_v0[d_idx] + d_v[d_idx])
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * (d_w0[d_idx] + d_w[d_idx])

@@ -18,7 +18,7 @@ PHASES = ('liquid', 'gas')
 H_UPDATES = ('eq9', 'eq8', 'constant')
 
 #: Motions a solid can have.
-SOLID_MOTIONS = ('fixed', 'prescribed')
+SOLID_MOTIONS = ('fixed', 'prescribed', 'rigid')
 
 
 def _check(cond, msg):
@@ -96,8 +96,10 @@ class SceneEffects:
     h_update : str
         ``'eq9'`` (paper), ``'eq8'`` or ``'constant'``.
     solids : dict
-        Solid arrays by name, each ``'fixed'`` or ``'prescribed'`` (moves
-        with its own velocity, e.g. the dam-break gate).
+        Solid arrays by name, each ``'fixed'``, ``'prescribed'`` (moves
+        with its own velocity, e.g. the dam-break gate) or ``'rigid'`` (a
+        body translating under the fluid's pressure force and gravity; its
+        array needs the constant ``body_mass``).
     adaptive : dict
         :class:`~pysph_adaptive.adaptivity.AdaptivePhase` per phase whose
         resolution adapts; each must be one of ``phases``, and both phases

@@ -29,7 +29,7 @@ FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
                'split_axis')
 #: Per-particle properties of a solid array.
 SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
-               'x0', 'y0', 'z0')
+               'x0', 'y0', 'z0', 'u0', 'v0', 'w0', 'fx', 'fy', 'fz')
 FLUID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h', 'mu',
                 'ds_ref', 'split_axis', 'uid', 'pid', 'gid', 'tag']
 SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'h', 'V', 'pw0', 'pw1', 'pid',
@@ -250,6 +250,12 @@ class YangKongScheme(Scheme):
                 pa.p[:] = pp.c**2 * (pa.rho - pp.rho_ref) + self.p_ref
             elif pa.name in self.effects.solids:
                 add_solid_properties(pa)
+                if self.effects.solids[pa.name] == 'rigid':
+                    mass = (pa.body_mass[0] if 'body_mass' in pa.constants
+                            else None)
+                    _check(mass is not None and mass > 0, "rigid solid %r "
+                           "needs the array constant body_mass > 0 kg, got "
+                           "%r" % (pa.name, mass))
                 pa.pw0[:] = self.p_ref
                 pa.pw1[:] = self.p_ref
             else:
@@ -326,6 +332,13 @@ class YangKongScheme(Scheme):
             forces.append(eq.TimeStepLimit(
                 dest=f, sources=None, c_acoustic=self.cfl,
                 c_force=self.cfl_force, c_visc=self.cfl_visc))
+        for body, motion in fx.solids.items():
+            if motion != 'rigid':
+                continue
+            forces.extend(eq.FluidPressureForceOnSolid(
+                dest=body, sources=[f], slot=fx.slot(f)) for f in fluids)
+            forces.append(eq.RigidBodyAcceleration(
+                dest=body, sources=None, gx=g[0], gy=g[1], gz=g[2]))
         groups.append(Group(equations=forces, real=True, name='forces'))
         return groups
 
@@ -334,7 +347,7 @@ class YangKongScheme(Scheme):
         from pysph.sph.integrator import PECIntegrator
         from pysph.solver.solver import Solver
         from .integrator import (FluidStep, FluidVariableHStep,
-                                 PrescribedMotionStep)
+                                 PrescribedMotionStep, RigidTranslationStep)
         if kernel is None:
             kernel = YangKongKernel(dim=self.dim)
         step_cls = (FluidStep if self.effects.h_update == 'constant'
@@ -343,6 +356,8 @@ class YangKongScheme(Scheme):
         for name, motion in self.effects.solids.items():
             if motion == 'prescribed':
                 steppers[name] = PrescribedMotionStep()
+            elif motion == 'rigid':
+                steppers[name] = RigidTranslationStep()
         if extra_steppers:
             steppers.update(extra_steppers)
         cls = integrator_cls if integrator_cls is not None else PECIntegrator

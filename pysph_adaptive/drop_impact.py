@@ -1,0 +1,206 @@
+"""The drop-impact scenes of Yang & Kong Sec. 4.1-4.3, one base class.
+
+A water drop (D = 1 mm) falls at U0 = 5 m/s through air (1000 : 1.29
+kg/m^3, 1e-3 / 2e-5 Pa s) onto a liquid layer of depth ``film`` (D/4 wet
+film, 0 dry wall, 10 D deep pool) over a solid bottom.  The domain is
+20 D wide, periodic left and right, with a mirror (free-slip) top.
+Resolution levels follow Table 1: Level 0/1/2/3 = 0.2/0.1/0.05/0.025 mm.
+
+The scenes (``examples/drop_impact_wet.py``, ``_dry.py``, ``_pool.py``)
+set the film depth, the domain height, the number of drops and which
+phases adapt; everything else is here.
+"""
+import numpy as np
+from pysph.base.nnps import DomainManager
+
+from .adaptivity import Box
+from .app import TwoPhaseApplication
+from .layout import hydrostatic_density, lattice, phase_points
+from .scene import SceneEffects
+from .scheme import make_fluid, make_solid
+
+#: Particle spacing of the resolution levels of Table 1 (m).
+LEVEL_SPACING = {0: 0.2e-3, 1: 0.1e-3, 2: 0.05e-3, 3: 0.025e-3}
+
+D = 1.0e-3          # drop diameter (m)
+U0 = 5.0            # impact speed (m/s)
+WALL_LAYERS = 4     # solid layers below the liquid
+
+
+def liquid_region(pts, film, centres, diameter):
+    """True for points (n, 2) below ``film`` or inside a drop of
+    ``diameter`` centred at one of ``centres``."""
+    inside = pts[:, 1] < film
+    for xc, yc in centres:
+        inside |= ((pts[:, 0] - xc)**2 + (pts[:, 1] - yc)**2
+                   < (0.5 * diameter)**2)
+    return inside
+
+
+class DropImpact(TwoPhaseApplication):
+    """Drops falling on a liquid layer (or a dry wall) in air.
+
+    Subclasses set ``film`` (liquid depth H_f, m), ``height`` (domain
+    height, m), ``gap`` (drop-to-surface distance H_d, m) and ``defaults``.
+    """
+
+    width = 20 * D
+    height = 10 * D
+    film = D / 4
+    gap = D / 2
+    diameter = D
+    #: Distance between the centres of consecutive drops (Sec. 4.2).
+    drop_pitch = 2 * D
+    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.1e-3,
+                    adaptive=True, cr_gas=1.2, cr_liquid=1.0, level=1,
+                    coarsest_level=0, drops=1)
+    paper = dict(level=3, coarsest_level=1, final_time=2e-3)
+
+    def add_scene_options(self, group):
+        d = self.defaults
+        group.add_argument('--level', type=int, default=d['level'],
+                           dest='level',
+                           help='Finest resolution level of Table 1, 0-3 '
+                           '(0.2/0.1/0.05/0.025 mm): the uniform spacing, or '
+                           'the interface spacing when adaptive '
+                           '(default %(default)s).')
+        group.add_argument('--coarsest-level', type=int,
+                           default=d['coarsest_level'], dest='coarsest_level',
+                           help='Coarsest level of an adaptive phase, '
+                           '<= --level (default %(default)s).')
+        group.add_argument('--dx', type=float, default=None, dest='dx',
+                           help='Finest particle spacing in m (overrides '
+                           '--level).')
+        group.add_argument('--U0', type=float, default=U0, dest='U0',
+                           help='Impact speed, m/s (default %(default)s).')
+        group.add_argument('--drops', type=int, default=d['drops'],
+                           dest='drops', help='Number of drops falling one '
+                           'above the other, centres %g D apart, 1-3 '
+                           '(default %%(default)s).' % (self.drop_pitch / D))
+        group.add_argument('--no-gas', action='store_true', dest='no_gas',
+                           help='Liquid only (no ambient gas).')
+
+    def consume_scene_options(self):
+        o = self.options
+        if o.dx is None:
+            if o.level not in LEVEL_SPACING:
+                raise ValueError('level must be one of 0, 1, 2, 3 (Table 1),'
+                                 ' got %r' % o.level)
+            self.dx = LEVEL_SPACING[o.level]
+        else:
+            if not o.dx > 0:
+                raise ValueError('dx (particle spacing) must be > 0 m, got %r'
+                                 % o.dx)
+            if o.dx > D / 8:
+                raise ValueError('dx must be <= %g m (D/8) to resolve the '
+                                 'drop, got %r' % (D / 8, o.dx))
+            self.dx = o.dx
+        if self.film > 0 and self.dx > self.film / 2:
+            raise ValueError('dx must be <= %g m (half the film depth), got '
+                             '%r' % (self.film / 2, self.dx))
+        if o.coarsest_level not in LEVEL_SPACING:
+            raise ValueError('coarsest-level must be one of 0, 1, 2, 3 '
+                             '(Table 1), got %r' % o.coarsest_level)
+        self.dx_max = max(LEVEL_SPACING[o.coarsest_level], self.dx)
+        if not o.U0 >= 0:
+            raise ValueError('U0 (impact speed) must be >= 0 m/s, got %r'
+                             % o.U0)
+        if o.drops not in (1, 2, 3):
+            raise ValueError('drops must be 1, 2 or 3, got %r' % o.drops)
+
+    # -- geometry -------------------------------------------------------
+    def drop_centres(self):
+        """Centres (x, y) of the drops, lowest first."""
+        y0 = self.film + self.gap + 0.5 * self.diameter
+        return [(0.5 * self.width, y0 + k * self.drop_pitch)
+                for k in range(self.options.drops)]
+
+    def in_drop(self, pts):
+        """True for points (n, 2) inside a drop."""
+        return liquid_region(pts, -np.inf, self.drop_centres(),
+                             self.diameter)
+
+    def liquid_region(self, pts):
+        """True for points (n, 2) in the liquid layer or a drop."""
+        return liquid_region(pts, self.film, self.drop_centres(),
+                             self.diameter)
+
+    def box(self):
+        return Box(2, lo=(0.0, 0.0), hi=(self.width, self.height),
+                   periodic=(True, False))
+
+    # -- scene API ------------------------------------------------------
+    def scene_effects(self):
+        phases = ('liquid',) if self.options.no_gas else ('liquid', 'gas')
+        adaptive = {}
+        if 'gas' in phases:
+            adaptive = self.adaptive_specs({'gas': (self.dx, self.dx_max),
+                                            'liquid': (self.dx, self.dx_max)})
+        return SceneEffects(
+            adaptive=adaptive, phases=phases, gravity=(0.0, -9.81, 0.0),
+            viscosity=self.options.viscosity, artificial_viscosity=True,
+            repulsion=self.options.repulsion,
+            shepard_every=self.options.shepard_every,
+            h_update=self.options.h_update, solids={'wall': 'fixed'})
+
+    def initial_dt(self):
+        return 0.05 * 1.5 * self.dx / max(self.scheme.c_eff(ph) for ph in
+                                          self.effects.phases)
+
+    def default_pfreq(self):
+        return 200
+
+    def create_particles(self):
+        dx = self.dx
+        layout, self.n_reference = phase_points(
+            (0.0, 0.0), (self.width, self.height), dx,
+            lambda q: np.ones(len(q), bool), self.liquid_region,
+            self.effects.adaptive, self.box(), self.effects.phases)
+        arrays, uid = [], 0
+        for ph in self.effects.phases:
+            pts, ds = layout[ph]
+            pa = make_fluid(ph, pts[:, 0], pts[:, 1], ds,
+                            self.phase_props[ph], uid_start=uid)
+            uid += len(pts)
+            if ph == 'liquid':
+                drop = self.in_drop(pts)
+                pa.v[drop] = -self.options.U0
+                pp = self.phase_props[ph]
+                pa.rho[~drop] = hydrostatic_density(pts[~drop, 1], self.film,
+                                                    pp.rho_ref, pp.c, 9.81)
+            arrays.append(pa)
+        wall = lattice((0.0, -WALL_LAYERS * dx), (self.width, 0.0), dx)
+        arrays.append(make_solid('wall', wall[:, 0], wall[:, 1], dx))
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def reference_speed(self):
+        return max(self.options.U0, 1.0)
+
+    def fluid_bounds(self):
+        # Periodic in x; the bottom wall is at y = 0, the mirror at the top.
+        return ((-np.inf, 0.0), (np.inf, self.height))
+
+    def create_domain(self):
+        return DomainManager(xmin=0.0, xmax=self.width, ymin=-1.0,
+                             ymax=self.height, periodic_in_x=True,
+                             mirror_in_y=True)
+
+    # -- measured quantities -------------------------------------------
+    def crown(self, arrays):
+        """Crown height above the undisturbed surface and crown width.
+
+        Height: the highest liquid outside the drop's footprint
+        (|x - x_c| > D/2) above the film surface.  Width: twice the largest
+        |x - x_c| of liquid more than one spacing above the surface.
+        Before the impact the height is that of the flat film (about 0)
+        and the width is the drop's diameter.
+        """
+        liq = arrays['liquid']
+        x, y = liq.get('x'), liq.get('y')
+        xc = 0.5 * self.width
+        out = np.abs(x - xc) > 0.5 * self.diameter
+        height = (y[out].max() - self.film) if out.any() else np.nan
+        above = y > self.film + self.dx
+        width = 2 * np.abs(x[above] - xc).max() if above.any() else np.nan
+        return height, width
