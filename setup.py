@@ -14,5 +14,7 @@ setup(
         'Cython>=3', 'h5py', 'scipy', 'matplotlib', 'setuptools', 'mako',
     ],
     extras_require={'test': ['pytest']},
+    entry_points={'console_scripts': [
+        'pysph-adaptive = pysph_adaptive.__main__:main']},
     license='BSD-3-Clause',
 )

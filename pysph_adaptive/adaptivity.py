@@ -109,6 +109,22 @@ class AdaptivePhase:
         return band_spacings(self.ds_min, self.ds_max, self.cr)
 
 
+def hysteresis_gamma_m(cr, dim=2, paper=0.7, margin=0.9):
+    r"""Merge threshold that leaves hysteresis at every adaptive number.
+
+    A particle that drifts outwards across one band edge sees its
+    reference mass grow by :math:`C_r^d`, so its mass ratio drops to
+    :math:`C_r^{-d}`.  With the paper's :math:`\gamma_m = 0.7` and
+    :math:`C_r = 1.2` in 2D that is 0.694 < 0.7: every such drift is a
+    merge, and a row of particles lying on a band edge (a flat interface)
+    merges as a whole.  This returns
+    :math:`\min(0.7, 0.9\,C_r^{-d})`: the paper's value for
+    :math:`C_r \le 1.13` (2D), and 0.625 for :math:`C_r = 1.2`, so a
+    particle merges only after crossing about two band edges.
+    """
+    return min(paper, margin / cr**dim)
+
+
 def band_spacings(ds_min, ds_max, cr):
     """Eq. (19): ``ds_min * cr**k`` for k = 0, 1, ... capped at ``ds_max``."""
     if cr == 1.0 or ds_max <= ds_min:
@@ -368,14 +384,19 @@ def merge(props, keep, drop, dim, box=None):
 # ---------------------------------------------------------------------------
 # Initial adaptive lattice
 # ---------------------------------------------------------------------------
-def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2):
+def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
+                     min_gap=0.6):
     """Initial points of an adaptive phase, already at their band spacing.
 
-    For each band spacing ``ds_k`` a cell-centred lattice of that spacing
-    fills ``[lo, hi]``; a point is kept where ``inside(pts)`` is true and
-    its distance to ``interface_points`` (the other phase) falls into band
-    ``k``.  Returns ``(points, spacing)``; masses are then
-    :math:`\\rho_r \\Delta s^d`, so no particle starts out of band.
+    For each band spacing ``ds_k``, finest first, a cell-centred lattice of
+    that spacing fills ``[lo, hi]``; a point is kept where ``inside(pts)``
+    is true, its distance to ``interface_points`` (the other phase) falls
+    into band ``k``, and it is at least ``min_gap`` times the mean of the
+    two spacings away from the points already placed by finer bands (two
+    lattices meeting at a band edge could otherwise put particles almost
+    on top of each other, and the repulsion of Eq. (15) would then blow
+    them apart).  Returns ``(points, spacing)``; masses are then
+    :math:`\rho_r \Delta s^d`, so no particle starts out of band.
     """
     lo = np.asarray(lo, float)[:dim]
     hi = np.asarray(hi, float)[:dim]
@@ -390,9 +411,16 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2):
         if not len(grid):
             continue
         d = interface_distance(grid, interface_points, box)
-        sel = band_index(d, spec) == k
-        pts_all.append(grid[sel])
-        ds_all.append(np.full(sel.sum(), float(np.prod(step)) ** (1.0 / dim)))
+        grid = grid[band_index(d, spec) == k]
+        ds_k = float(np.prod(step)) ** (1.0 / dim)
+        placed = np.concatenate(pts_all) if pts_all else np.zeros((0, dim))
+        if len(placed) and len(grid):
+            (g, q), boxsize = box.trees_coords(grid, placed)
+            gap, nearest = cKDTree(q, boxsize=boxsize).query(g, k=1)
+            ds_near = np.concatenate(ds_all)[nearest]
+            grid = grid[gap >= min_gap * 0.5 * (ds_k + ds_near)]
+        pts_all.append(grid)
+        ds_all.append(np.full(len(grid), ds_k))
     if not pts_all:
         return np.zeros((0, dim)), np.zeros(0)
     return np.concatenate(pts_all), np.concatenate(ds_all)

@@ -122,9 +122,11 @@ class TwoPhaseApplication(Application):
         group.add_argument('--gamma-s', type=float, default=1.5,
                            dest='gamma_s', help='Split threshold gamma_s, '
                            'Eq. (21), > 1 and > 2 gamma_m.')
-        group.add_argument('--gamma-m', type=float, default=0.7,
+        group.add_argument('--gamma-m', type=float, default=None,
                            dest='gamma_m', help='Merge threshold gamma_m, '
-                           'Eq. (22), in (0, 1).')
+                           'Eq. (22), in (0, 1) (default: the paper\'s 0.7,'
+                           ' lowered to 0.9 / C_r^2 where that is smaller, '
+                           'so that crossing one band edge is no merge).')
         group.add_argument('--split-lambda', type=float, default=0.6,
                            dest='split_lambda', help='Child separation '
                            'lambda, Eq. (29), in [0.5, 0.7].')
@@ -150,7 +152,8 @@ class TwoPhaseApplication(Application):
         group.add_argument('--max-speed', type=float, default=None,
                            dest='max_speed', help='Monitor: largest '
                            'allowed speed, m/s (default: the scene\'s '
-                           '%d x its reference speed).' % SPEED_FACTOR)
+                           '%d x its reference speed, or the gas sound '
+                           'speed if larger).' % SPEED_FACTOR)
         group.add_argument('--max-density-error', type=float, nargs=2,
                            default=(0.1, 1.0), dest='max_density_error',
                            metavar=('LIQUID', 'GAS'), help='Monitor: largest'
@@ -209,7 +212,7 @@ class TwoPhaseApplication(Application):
         ``(ds_min, ds_max)``.  A phase adapts if ``--adaptive`` is on and its
         ``--cr-<phase>`` is above 1; returns ``{phase: AdaptivePhase}``.
         """
-        from .adaptivity import AdaptivePhase
+        from .adaptivity import AdaptivePhase, hysteresis_gamma_m
         o = self.options
         for ph in ('gas', 'liquid'):
             cr = getattr(o, 'cr_' + ph)
@@ -223,9 +226,12 @@ class TwoPhaseApplication(Application):
             cr = getattr(o, 'cr_' + ph)
             if cr <= 1.0:
                 continue
+            gamma_m = o.gamma_m
+            if gamma_m is None:
+                gamma_m = hysteresis_gamma_m(cr, self.scheme.dim)
             specs[ph] = AdaptivePhase(
                 ds_min=ds_min, ds_max=ds_max, cr=cr, gamma_s=o.gamma_s,
-                gamma_m=o.gamma_m, lam=o.split_lambda,
+                gamma_m=gamma_m, lam=o.split_lambda,
                 band_k=o.band_k).validate(ph)
         return specs
 
@@ -280,6 +286,16 @@ class TwoPhaseApplication(Application):
         """``(lo, hi)`` the fluid must stay in, or ``None``."""
         return None
 
+    def default_max_speed(self):
+        """The monitor's speed limit without ``--max-speed`` (m/s):
+        ``SPEED_FACTOR`` (20) x the reference speed, or the gas sound speed
+        if larger (beyond it the weakly compressible gas model no longer
+        holds, so a faster particle is a failure whatever the scene)."""
+        lim = SPEED_FACTOR * self.reference_speed()
+        if 'gas' in getattr(self, 'phase_props', {}):
+            lim = max(lim, self.phase_props['gas'].c)
+        return lim
+
     def create_tools(self):
         tools = list(self.scheme.get_tools(self))
         o = self.options
@@ -287,7 +303,7 @@ class TwoPhaseApplication(Application):
             from .monitors import StabilityMonitor
             max_speed = o.max_speed
             if max_speed is None:
-                max_speed = SPEED_FACTOR * self.reference_speed()
+                max_speed = self.default_max_speed()
             tol = dict(zip(('liquid', 'gas'), o.max_density_error))
             tools.append(StabilityMonitor(
                 self, {ph: pp.rho_ref for ph, pp in self.phase_props.items()},

@@ -91,13 +91,11 @@ class DropImpact(TwoPhaseApplication):
             if not o.dx > 0:
                 raise ValueError('dx (particle spacing) must be > 0 m, got %r'
                                  % o.dx)
-            if o.dx > D / 8:
-                raise ValueError('dx must be <= %g m (D/8) to resolve the '
-                                 'drop, got %r' % (D / 8, o.dx))
+            limit = min(D / 8, self.film / 2) if self.film > 0 else D / 8
+            if o.dx > limit:
+                raise ValueError('dx must be <= %g m to resolve the drop and '
+                                 'the film, got %r' % (limit, o.dx))
             self.dx = o.dx
-        if self.film > 0 and self.dx > self.film / 2:
-            raise ValueError('dx must be <= %g m (half the film depth), got '
-                             '%r' % (self.film / 2, self.dx))
         if o.coarsest_level not in LEVEL_SPACING:
             raise ValueError('coarsest-level must be one of 0, 1, 2, 3 '
                              '(Table 1), got %r' % o.coarsest_level)

@@ -80,3 +80,61 @@ def hydrostatic_density(y, surface, rho_ref, c, g, p_above=0.0):
     :math:`\rho = \rho_r + (\rho_r g (y_s - y) + p_{above}) / c^2`."""
     depth = np.maximum(surface - np.asarray(y, float), 0.0)
     return rho_ref + (rho_ref * g * depth + p_above) / c**2
+
+
+def tank_walls(lo, hi, dx, dx_far=None, fine_layers=4, thickness=None,
+               top=True):
+    """Solid frame around the box ``[lo, hi]``: points and spacings.
+
+    The ``fine_layers`` layers next to the fluid have the fluid's finest
+    spacing ``dx``; further out, up to ``thickness`` (default: the kernel
+    support 3 ``dx_far`` of the coarsest fluid spacing ``dx_far``), the
+    spacing is ``dx_far``, so coarse fluid particles near a wall still see
+    a full kernel support of solid without a fine lattice that thick.
+    ``top=False`` leaves the top open.
+    """
+    dx_far = dx if dx_far is None else max(dx_far, dx)
+    t_fine = fine_layers * dx
+    thickness = max(thickness if thickness is not None else 3 * dx_far,
+                    t_fine)
+    lo = np.asarray(lo, float)
+    hi = np.asarray(hi, float)
+
+    def frame(inner_lo, inner_hi, outer_lo, outer_hi, ds):
+        pts = lattice(outer_lo, outer_hi, ds)
+        inside = np.all((pts > inner_lo) & (pts < inner_hi), axis=1)
+        if not top:
+            inside |= (pts[:, 1] > inner_lo[1]) & \
+                (pts[:, 0] > inner_lo[0]) & (pts[:, 0] < inner_hi[0])
+        return pts[~inside]
+
+    top_pad = 1.0 if top else 0.0
+    fine = frame(lo, hi, lo - t_fine, hi + t_fine * np.array([1, top_pad]),
+                 dx)
+    pts, ds = [fine], [np.full(len(fine), dx)]
+    if thickness > t_fine + 1e-12 * thickness:
+        # outer lattice aligned to the fine frame's outer edge
+        n = int(np.ceil((thickness - t_fine) / dx_far))
+        t_out = t_fine + n * dx_far
+        coarse = frame(lo - t_fine, hi + t_fine * np.array([1, top_pad]),
+                       lo - t_out, hi + t_out * np.array([1, top_pad]),
+                       dx_far)
+        pts.append(coarse)
+        ds.append(np.full(len(coarse), dx_far))
+    return np.concatenate(pts), np.concatenate(ds)
+
+
+def disk(centre, radius, dx):
+    """Points filling a disk on concentric rings of spacing ``dx`` (a
+    smooth solid surface); returns points ``(n, 2)``."""
+    pts = []
+    r = radius - 0.5 * dx
+    while r > 0.25 * dx:
+        n = max(int(round(2 * np.pi * r / dx)), 1)
+        a = 2 * np.pi * (np.arange(n) + 0.5) / n
+        pts.append(np.column_stack([centre[0] + r * np.cos(a),
+                                    centre[1] + r * np.sin(a)]))
+        r -= dx
+    if r > -0.25 * dx:
+        pts.append(np.array([centre], float))
+    return np.concatenate(pts)

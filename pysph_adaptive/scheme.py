@@ -83,16 +83,19 @@ def make_fluid(name, x, y, dx, props, hdx=1.5, z=None, u=0.0, v=0.0,
 
 
 def make_solid(name, x, y, dx, hdx=1.5, z=None, u=0.0, v=0.0, dim=2):
-    """A solid (wall) particle array of spacing ``dx``: volume
-    :math:`V = \\Delta s^d`, ``h = hdx * dx``, velocity ``u, v``."""
+    """A solid (wall) particle array of spacing ``dx`` (scalar or per
+    particle): volume :math:`V = \Delta s^d`, ``h = hdx * dx``, velocity
+    ``u, v``."""
     _check(name not in PHASES, "solid array name %r is a fluid phase" % name)
-    _check(dx > 0, "dx: particle spacing must be > 0, got %r" % (dx,))
+    _check(np.all(np.asarray(dx) > 0), "dx: particle spacing must be > 0, "
+           "got %r" % (dx,))
     x = np.asarray(x, dtype=float).ravel()
     y = np.asarray(y, dtype=float).ravel()
     n = len(x)
+    dx = np.broadcast_to(np.asarray(dx, dtype=float), (n,))
     z = np.zeros(n) if z is None else np.asarray(z, dtype=float).ravel()
-    pa = get_particle_array(name=name, x=x, y=y, z=z, h=np.full(n, hdx * dx),
-                            m=np.full(n, dx**dim), rho=np.ones(n),
+    pa = get_particle_array(name=name, x=x, y=y, z=z, h=hdx * dx,
+                            m=dx**dim, rho=np.ones(n),
                             u=np.broadcast_to(u, (n,)).copy(),
                             v=np.broadcast_to(v, (n,)).copy())
     add_solid_properties(pa)

@@ -14,7 +14,7 @@ from drop_impact_wet import DropImpactWet
     (['--U0=-5'], 'U0'),
     (['--cr-gas', '1.5'], r'cr-gas .* \[1, 1.2\]'),
     (['--cr-liquid', '0.9'], r'cr-liquid .* \[1, 1.2\]'),
-    (['--gamma-s', '1.3'], 'gamma_s must be > 2 gamma_m'),
+    (['--gamma-s', '1.2'], 'gamma_s must be > 2 gamma_m'),
     (['--gamma-m', '1.0'], r'gamma_m .* \(0, 1\)'),
     (['--split-lambda', '0.8'], r'lam .* \[0.5, 0.7\]'),
     (['--band-k', '0'], 'band_k .* > 0'),

@@ -1,0 +1,170 @@
+"""Water entry of a horizontal cylinder (Yang & Kong Sec. 4.4); quick default: adaptive 5 -> 20 mm, t = 0.05 s, about 5 min on 2 cores with --openmp.
+
+A cylinder of diameter D = 0.11 m touches still water 0.5 m deep with
+U0 = 2.955 m/s downwards, in air.  The cylinder is a rigid body moving
+under the fluid's pressure force and gravity (translation only), with
+density ``--body-density`` (default 500 kg/m^3, the half-buoyant cylinder
+of Greenhow & Lin); ``--prescribed-speed`` moves it at constant U0
+instead.  The tank, 1.0 m wide and 0.8 m high, is closed by solid walls.
+Both phases adapt around the liquid-gas interface with C_r = 1.2 between
+``--dx`` and ``--dx-max`` (paper: 1 to 16 mm, ``--paper``).
+
+Run::
+
+    python examples/cylinder_water_entry.py --openmp             # quick
+    python examples/cylinder_water_entry.py --openmp --paper
+    python examples/cylinder_water_entry.py --openmp --no-adaptive --dx 0.01
+
+Choices the paper leaves open: sound speeds c_l = 30 m/s (10 x the entry
+speed) and c_g = 100 m/s, p_r = 1e4 Pa.  The air is closed in the tank,
+so the submerged cylinder compresses it: at full immersion by
+K_g dV / V_air = 1.29 c_g^2 (pi D^2/4) / 0.3 m^2, about 410 Pa, below
+10 % of the hydrostatic pressure at the bottom.
+
+Measured: the penetration depth of the cylinder's lowest point below the
+initial free surface against time (Fig. 21), in ``results.json``.
+"""
+import numpy as np
+
+from pysph_adaptive.adaptivity import Box
+from pysph_adaptive.app import TwoPhaseApplication
+from pysph_adaptive.layout import (disk, hydrostatic_density, phase_points,
+                                   tank_walls)
+from pysph_adaptive.scene import SceneEffects
+from pysph_adaptive.scheme import make_fluid, make_solid
+
+DIAMETER = 0.11      # cylinder diameter (m)
+U0 = 2.955           # entry speed (m/s)
+DEPTH = 0.5          # water depth (m)
+WIDTH = 1.0          # tank width (m)
+HEIGHT = 0.8         # tank height (m)
+G = 9.81
+
+
+class CylinderWaterEntry(TwoPhaseApplication):
+    title = 'Water entry of a cylinder'
+    length_unit = (1.0, 'm')
+    time_unit = (1.0, 's')
+    defaults = dict(c_liquid=30.0, c_gas=100.0, p_ref=1.0e4, tf=0.05,
+                    adaptive=True, cr_gas=1.2, cr_liquid=1.2)
+    paper = dict(dx=0.001, dx_max=0.016, final_time=0.2)
+    figure_times = (0.02, 0.05, 0.1, 0.15)
+
+    def add_scene_options(self, group):
+        group.add_argument('--dx', type=float, default=0.005, dest='dx',
+                           help='Finest particle spacing (interface, '
+                           'cylinder), m (default %(default)s).')
+        group.add_argument('--dx-max', type=float, default=0.02,
+                           dest='dx_max', help='Coarsest spacing of the '
+                           'adaptive phases, m, >= --dx (default '
+                           '%(default)s).')
+        group.add_argument('--body-density', type=float, default=500.0,
+                           dest='body_density', help='Cylinder density, '
+                           'kg/m^3, > 0 (default %(default)s).')
+        group.add_argument('--prescribed-speed', action='store_true',
+                           dest='prescribed_speed', help='Move the cylinder '
+                           'at constant U0 instead of under the fluid force.')
+        group.add_argument('--U0', type=float, default=U0, dest='U0',
+                           help='Entry speed, m/s, >= 0 (default '
+                           '%(default)s).')
+
+    def consume_scene_options(self):
+        o = self.options
+        if not 0 < o.dx <= DIAMETER / 10:
+            raise ValueError('dx (finest spacing) must be in (0, %g] m (D/10)'
+                             ', got %r' % (DIAMETER / 10, o.dx))
+        if not o.dx <= o.dx_max <= DEPTH / 10:
+            raise ValueError('dx-max must be in [dx = %g, %g] m, got %r'
+                             % (o.dx, DEPTH / 10, o.dx_max))
+        if not o.body_density > 0:
+            raise ValueError('body-density must be > 0 kg/m^3, got %r'
+                             % o.body_density)
+        if not o.U0 >= 0:
+            raise ValueError('U0 (entry speed) must be >= 0 m/s, got %r'
+                             % o.U0)
+        self.dx = o.dx
+
+    def scene_effects(self):
+        o = self.options
+        adaptive = self.adaptive_specs({'gas': (o.dx, o.dx_max),
+                                        'liquid': (o.dx, o.dx_max)})
+        motion = 'prescribed' if o.prescribed_speed else 'rigid'
+        return SceneEffects(
+            phases=('liquid', 'gas'), gravity=(0.0, -G, 0.0),
+            viscosity=o.viscosity, repulsion=o.repulsion,
+            shepard_every=o.shepard_every, h_update=o.h_update,
+            solids={'wall': 'fixed', 'cylinder': motion}, adaptive=adaptive)
+
+    def initial_dt(self):
+        return 0.05 * 1.5 * self.dx / max(self.scheme.c_eff(ph) for ph in
+                                          self.effects.phases)
+
+    def default_pfreq(self):
+        return 500
+
+    def centre0(self):
+        return (0.5 * WIDTH, DEPTH + 0.5 * DIAMETER)
+
+    def create_particles(self):
+        o = self.options
+        centre = self.centre0()
+
+        def fluid(q):
+            return ((q[:, 0] - centre[0])**2 + (q[:, 1] - centre[1])**2
+                    >= (0.5 * DIAMETER)**2)
+
+        def liquid(q):
+            return q[:, 1] < DEPTH
+        box = Box(2, lo=(0.0, 0.0), hi=(WIDTH, HEIGHT))
+        layout, self.n_reference = phase_points(
+            (0.0, 0.0), (WIDTH, HEIGHT), o.dx, fluid, liquid,
+            self.effects.adaptive, box)
+        arrays, uid = [], 0
+        for ph in ('liquid', 'gas'):
+            pts, ds = layout[ph]
+            pa = make_fluid(ph, pts[:, 0], pts[:, 1], ds,
+                            self.phase_props[ph], uid_start=uid)
+            uid += len(pts)
+            pp = self.phase_props[ph]
+            if ph == 'liquid':
+                p_air = self.phase_props['gas'].rho_ref * G * (HEIGHT - DEPTH)
+                pa.rho[:] = hydrostatic_density(pts[:, 1], DEPTH, pp.rho_ref,
+                                                pp.c, G, p_air)
+            else:
+                pa.rho[:] = hydrostatic_density(pts[:, 1], HEIGHT, pp.rho_ref,
+                                                pp.c, G)
+            arrays.append(pa)
+        wx, wds = tank_walls((0.0, 0.0), (WIDTH, HEIGHT), o.dx, o.dx_max)
+        arrays.append(make_solid('wall', wx[:, 0], wx[:, 1], wds))
+        cx = disk(centre, 0.5 * DIAMETER, o.dx)
+        cyl = make_solid('cylinder', cx[:, 0], cx[:, 1], o.dx, v=-o.U0)
+        cyl.add_constant('body_mass', o.body_density * np.pi * DIAMETER**2 / 4)
+        arrays.append(cyl)
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def reference_speed(self):
+        return max(self.options.U0, 1.0)
+
+    def fluid_bounds(self):
+        return ((0.0, 0.0), (WIDTH, HEIGHT))
+
+    def create_domain(self):
+        return None
+
+    def measure(self, arrays, t):
+        """Penetration depth: initial free surface minus the cylinder's
+        lowest point (0 at entry), and the cylinder's vertical speed."""
+        cyl = arrays['cylinder']
+        bottom = cyl.get('y').mean() - 0.5 * DIAMETER
+        return {'penetration_m': DEPTH - bottom,
+                'speed_m_s': -float(cyl.get('v').mean())}
+
+    def measure_label(self):
+        return 'penetration depth (m), downward speed (m/s)'
+
+
+if __name__ == '__main__':
+    app = CylinderWaterEntry()
+    app.run()
+    app.post_process(app.info_filename)

@@ -1,0 +1,168 @@
+"""Dam break with a lifting gate (Yang & Kong Sec. 4.5); quick default: adaptive 4 -> 16 mm, t = 0.1 s, about 6 min on 2 cores with --openmp.
+
+Water H1 = 0.15 m deep and B1 = 0.38 m wide is held by a gate; beyond it
+lies a shallow layer H2 = 0.018 m deep and B2 = 0.76 m wide.  The gate
+lifts at U0 = 1 m/s (``--gate-speed``) from t = 0 and the water surges over
+the shallow layer in air (the experiment of Janosi et al. 2004).  The tank
+is 0.3 m high and closed by solid walls; the gate, 4 finest spacings
+thick, slides out through a slot in the lid.  Both phases adapt around
+the liquid-gas interface with C_r = 1.2 between ``--dx`` and ``--dx-max``
+(paper: 1 to 8 mm, ``--paper``).
+
+Run::
+
+    python examples/dam_break_gate.py --openmp                   # quick
+    python examples/dam_break_gate.py --openmp --paper
+    python examples/dam_break_gate.py --openmp --no-adaptive --dx 0.008
+
+Choices the paper leaves open: c_l = 25 m/s (about 10 x 2 sqrt(g H1)),
+c_g = 100 m/s, p_r = 1e4 Pa, tank height 0.3 m, gate thickness.
+
+Measured: the surge-front position past the gate against time and the
+highest liquid point (``results.json``).
+"""
+import numpy as np
+
+from pysph_adaptive.adaptivity import Box
+from pysph_adaptive.app import TwoPhaseApplication
+from pysph_adaptive.layout import hydrostatic_density, phase_points, tank_walls
+from pysph_adaptive.scene import SceneEffects
+from pysph_adaptive.scheme import make_fluid, make_solid
+
+H1, B1 = 0.15, 0.38      # deep water behind the gate (m)
+H2, B2 = 0.018, 0.76     # shallow water beyond it (m)
+HEIGHT = 0.3             # tank height (m)
+G = 9.81
+
+
+class DamBreakGate(TwoPhaseApplication):
+    title = 'Dam break with a lifting gate'
+    length_unit = (1.0, 'm')
+    time_unit = (1.0, 's')
+    defaults = dict(c_liquid=25.0, c_gas=100.0, p_ref=1.0e4, tf=0.1,
+                    adaptive=True, cr_gas=1.2, cr_liquid=1.2)
+    paper = dict(dx=0.001, dx_max=0.008, final_time=0.6)
+    figure_times = (0.1, 0.2, 0.3, 0.4)
+
+    def add_scene_options(self, group):
+        group.add_argument('--dx', type=float, default=0.004, dest='dx',
+                           help='Finest particle spacing (interface, gate),'
+                           ' m (default %(default)s).')
+        group.add_argument('--dx-max', type=float, default=0.016,
+                           dest='dx_max', help='Coarsest spacing of the '
+                           'adaptive phases, m, >= --dx (default '
+                           '%(default)s).')
+        group.add_argument('--gate-speed', type=float, default=1.0,
+                           dest='gate_speed', help='Lifting speed of the '
+                           'gate, m/s, > 0 (default %(default)s).')
+
+    def consume_scene_options(self):
+        o = self.options
+        if not 0 < o.dx <= H2 / 3 * (1 + 1e-9):
+            raise ValueError('dx (finest spacing) must be in (0, %g] m (three'
+                             ' rows in the shallow layer), got %r'
+                             % (H2 / 3, o.dx))
+        if not o.dx <= o.dx_max <= H1 / 5:
+            raise ValueError('dx-max must be in [dx = %g, %g] m, got %r'
+                             % (o.dx, H1 / 5, o.dx_max))
+        if not o.gate_speed > 0:
+            raise ValueError('gate-speed must be > 0 m/s, got %r'
+                             % o.gate_speed)
+        self.dx = o.dx
+        self.gate_thickness = 4 * o.dx
+        self.gate_x = (B1, B1 + self.gate_thickness)
+        self.width = B1 + self.gate_thickness + B2
+
+    def scene_effects(self):
+        o = self.options
+        adaptive = self.adaptive_specs({'gas': (o.dx, o.dx_max),
+                                        'liquid': (o.dx, o.dx_max)})
+        return SceneEffects(
+            phases=('liquid', 'gas'), gravity=(0.0, -G, 0.0),
+            viscosity=o.viscosity, repulsion=o.repulsion,
+            shepard_every=o.shepard_every, h_update=o.h_update,
+            solids={'wall': 'fixed', 'gate': 'prescribed'},
+            adaptive=adaptive)
+
+    def initial_dt(self):
+        return 0.05 * 1.5 * self.dx / max(self.scheme.c_eff(ph) for ph in
+                                          self.effects.phases)
+
+    def default_pfreq(self):
+        return 500
+
+    def in_gate_slot(self, q):
+        return (q[:, 0] > self.gate_x[0]) & (q[:, 0] < self.gate_x[1])
+
+    def create_particles(self):
+        o = self.options
+        x0, x1 = self.gate_x
+
+        def fluid(q):
+            return ~self.in_gate_slot(q)
+
+        def liquid(q):
+            return (((q[:, 0] < x0) & (q[:, 1] < H1)) |
+                    ((q[:, 0] > x1) & (q[:, 1] < H2)))
+        box = Box(2, lo=(0.0, 0.0), hi=(self.width, HEIGHT))
+        layout, self.n_reference = phase_points(
+            (0.0, 0.0), (self.width, HEIGHT), o.dx, fluid, liquid,
+            self.effects.adaptive, box)
+        arrays, uid = [], 0
+        gas_pp = self.phase_props['gas']
+        for ph in ('liquid', 'gas'):
+            pts, ds = layout[ph]
+            pp = self.phase_props[ph]
+            pa = make_fluid(ph, pts[:, 0], pts[:, 1], ds, pp, uid_start=uid)
+            uid += len(pts)
+            if ph == 'liquid':
+                surface = np.where(pts[:, 0] < x0, H1, H2)
+                p_air = gas_pp.rho_ref * G * (HEIGHT - surface)
+                pa.rho[:] = hydrostatic_density(pts[:, 1], surface,
+                                                pp.rho_ref, pp.c, G, p_air)
+            else:
+                pa.rho[:] = hydrostatic_density(pts[:, 1], HEIGHT, pp.rho_ref,
+                                                pp.c, G)
+            arrays.append(pa)
+        wx, wds = tank_walls((0.0, 0.0), (self.width, HEIGHT), o.dx, o.dx_max)
+        keep = ~(self.in_gate_slot(wx) & (wx[:, 1] > HEIGHT))
+        arrays.append(make_solid('wall', wx[keep, 0], wx[keep, 1],
+                                 wds[keep]))
+        # The gate spans the tank and the lid's slot (wall thickness above).
+        top = wx[:, 1].max() + 0.5 * o.dx
+        nx = int(round(self.gate_thickness / o.dx))
+        ny = int(np.ceil(top / o.dx))
+        gx, gy = np.meshgrid(x0 + (np.arange(nx) + 0.5) * o.dx,
+                             (np.arange(ny) + 0.5) * o.dx)
+        arrays.append(make_solid('gate', gx.ravel(), gy.ravel(), o.dx,
+                                 v=o.gate_speed))
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def reference_speed(self):
+        return max(2 * np.sqrt(G * H1), self.options.gate_speed)
+
+    def fluid_bounds(self):
+        return ((0.0, 0.0), (self.width, HEIGHT))
+
+    def create_domain(self):
+        return None
+
+    def measure(self, arrays, t):
+        """Surge front: how far past the gate the liquid reaches above
+        twice the shallow depth (NaN before the surge forms); and the
+        highest liquid point."""
+        liq = arrays['liquid']
+        x, y = liq.get('x'), liq.get('y')
+        past = (x > self.gate_x[1]) & (y > 2 * H2)
+        front = (x[past].max() - self.gate_x[1]) if past.any() else np.nan
+        return {'surge_front_m': front, 'max_height_m': float(y.max())}
+
+    def measure_label(self):
+        return 'surge front past the gate, highest liquid (m)'
+
+
+if __name__ == '__main__':
+    app = DamBreakGate()
+    app.run()
+    app.post_process(app.info_filename)

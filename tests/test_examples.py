@@ -1,0 +1,83 @@
+"""Every scene of examples/ runs a few steps at a tiny size: no NaN, mass
+per phase conserved, output files load, results and pictures written."""
+import importlib
+import json
+
+import numpy as np
+import pytest
+from pysph.solver.utils import get_files, load
+
+# (module, class, tiny-size arguments)
+SCENES = [
+    ('drop_impact_wet', 'DropImpactWet', []),
+    ('drop_impact_dry', 'DropImpactDry', ['--drops', '3']),
+    ('drop_impact_pool', 'DropImpactPool', []),
+    ('cylinder_water_entry', 'CylinderWaterEntry',
+     ['--dx', '0.011', '--dx-max', '0.022']),
+    ('dam_break_gate', 'DamBreakGate', ['--dx', '0.006', '--dx-max', '0.024']),
+]
+FLUIDS = ('liquid', 'gas')
+
+
+@pytest.mark.parametrize('module,cls,args', SCENES,
+                         ids=[s[0] for s in SCENES])
+def test_scene_runs(run, tmp_path, module, cls, args):
+    scene = getattr(importlib.import_module(module), cls)
+    app = scene(fname=module)
+    run(app, tmp_path, '--max-steps', 12, '--pfreq', 6, '--monitor-every', 3,
+        *args)
+    app.post_process(app.info_filename)
+    files = get_files(str(tmp_path), module)
+    assert len(files) >= 2
+    first, last = load(files[0])['arrays'], load(files[-1])['arrays']
+    for name in FLUIDS:
+        m0, m1 = first[name].get('m').sum(), last[name].get('m').sum()
+        assert abs(m1 - m0) <= 1e-12 * m0, name
+        for prop in ('x', 'y', 'u', 'v', 'rho', 'p', 'h'):
+            assert np.all(np.isfinite(last[name].get(prop))), (name, prop)
+    solids = set(app.effects.solids)
+    assert solids <= set(last)
+    assert app.solver.count == 12
+    res = json.loads((tmp_path / 'results.json').read_text())
+    assert res['measured'] and len(res['t']) == len(files)
+    for suffix in ('.png', '_spacing.png', '_measured.png'):
+        assert (tmp_path / (module + suffix)).exists(), suffix
+
+
+def test_rigid_cylinder_falls_and_feels_the_water(run, tmp_path):
+    """The free cylinder starts at U0 downwards; gravity alone would speed
+    it up, the water's pressure slows it: after entry it must be slower
+    than free fall would make it."""
+    from cylinder_water_entry import CylinderWaterEntry, G, U0
+    app = CylinderWaterEntry(fname='cyl')
+    run(app, tmp_path, '--max-steps', 40, '--dx', 0.011, '--dx-max', 0.022,
+        '--pfreq', 40)
+    cyl = app.particles[[pa.name for pa in app.particles].index('cylinder')]
+    v = -cyl.v
+    assert np.ptp(v) < 1e-12 * abs(v).max()        # rigid: one velocity
+    assert v.mean() < U0 + G * app.solver.t
+    assert v.mean() > 0
+
+
+def test_gate_lifts_at_its_speed(run, tmp_path):
+    from dam_break_gate import DamBreakGate
+    app = DamBreakGate(fname='dam')
+    run(app, tmp_path, '--max-steps', 10, '--dx', 0.006, '--dx-max', 0.024,
+        '--gate-speed', 2.0, '--pfreq', 10)
+    gate = app.particles[[pa.name for pa in app.particles].index('gate')]
+    y0 = load(get_files(str(tmp_path), 'dam')[0])['arrays']['gate'].get('y')
+    assert np.allclose(gate.v, 2.0)
+    assert np.allclose(gate.y - y0, 2.0 * app.solver.t, rtol=1e-9,
+                       atol=1e-12)
+
+
+def test_scene_list():
+    from pysph_adaptive.__main__ import main
+    from pysph_adaptive.catalogue import SCENES as LISTED
+    import os
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    for f, *_ in LISTED:
+        assert os.path.exists(os.path.join(root, f)), f
+    assert {f.split('/')[-1][:-3] for f, *_ in LISTED} == \
+        {s[0] for s in SCENES}
+    assert main(['list']) == 0
