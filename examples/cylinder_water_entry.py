@@ -15,8 +15,11 @@ Run::
     python examples/cylinder_water_entry.py --openmp --paper
     python examples/cylinder_water_entry.py --openmp --no-adaptive --dx 0.01
 
-Choices the paper leaves open: sound speeds c_l = 30 m/s (10 x the entry
-speed) and c_g = 100 m/s, p_r = 1e4 Pa.  The air is closed in the tank,
+Choices the paper leaves open: sound speeds c_l = 60 m/s and c_g = 100
+m/s, p_r = 1e4 Pa.  The entry is an acoustic impact: the water under the
+cylinder is compressed by about U0 / c_l, 10 % at c_l = 30 m/s (measured:
+the density monitor stops that run at 4 ms), 5 % at 60 m/s.  The gas, not
+the liquid, sets the time step, so the stiffer liquid costs nothing.  The air is closed in the tank,
 so the submerged cylinder compresses it: at full immersion by
 K_g dV / V_air = 1.29 c_g^2 (pi D^2/4) / 0.3 m^2, about 410 Pa, below
 10 % of the hydrostatic pressure at the bottom.
@@ -39,13 +42,15 @@ DEPTH = 0.5          # water depth (m)
 WIDTH = 1.0          # tank width (m)
 HEIGHT = 0.8         # tank height (m)
 G = 9.81
+#: Particle spacing of the resolution levels (16/8/4/2/1 mm), m.
+LEVEL_SPACING = {0: 0.016, 1: 0.008, 2: 0.004, 3: 0.002, 4: 0.001}
 
 
 class CylinderWaterEntry(TwoPhaseApplication):
     title = 'Water entry of a cylinder'
     length_unit = (1.0, 'm')
     time_unit = (1.0, 's')
-    defaults = dict(c_liquid=30.0, c_gas=100.0, p_ref=1.0e4, tf=0.05,
+    defaults = dict(c_liquid=60.0, c_gas=100.0, p_ref=1.0e4, tf=0.05,
                     adaptive=True, cr_gas=1.2, cr_liquid=1.2)
     paper = dict(dx=0.001, dx_max=0.016, final_time=0.2)
     figure_times = (0.02, 0.05, 0.1, 0.15)
@@ -68,8 +73,25 @@ class CylinderWaterEntry(TwoPhaseApplication):
                            help='Entry speed, m/s, >= 0 (default '
                            '%(default)s).')
 
+        group.add_argument('--level', type=int, default=None, dest='level',
+                           help='Set --dx to resolution level N (0, 1, 2, 3, 4: 16/8/4/2/1 mm).')
+        group.add_argument('--coarsest-level', type=int, default=None,
+                           dest='coarsest_level', help='Set --dx-max to '
+                           'level N.')
+
     def consume_scene_options(self):
         o = self.options
+        for name, dest in (('level', 'dx'), ('coarsest-level', 'dx_max')):
+            lev = getattr(o, name.replace('-', '_'))
+            if lev is None:
+                continue
+            if lev not in LEVEL_SPACING:
+                raise ValueError('%s must be one of %s, got %r' % (
+                    name, ', '.join(map(str, sorted(LEVEL_SPACING))), lev))
+            setattr(o, dest, LEVEL_SPACING[lev])
+        if o.level is not None and o.coarsest_level is None and \
+                o.dx_max < o.dx:
+            o.dx_max = o.dx
         if not 0 < o.dx <= DIAMETER / 10:
             raise ValueError('dx (finest spacing) must be in (0, %g] m (D/10)'
                              ', got %r' % (DIAMETER / 10, o.dx))

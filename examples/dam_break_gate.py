@@ -15,8 +15,10 @@ Run::
     python examples/dam_break_gate.py --openmp --paper
     python examples/dam_break_gate.py --openmp --no-adaptive --dx 0.008
 
-Choices the paper leaves open: c_l = 25 m/s (about 10 x 2 sqrt(g H1)),
-c_g = 100 m/s, p_r = 1e4 Pa, tank height 0.3 m, gate thickness.
+Choices the paper leaves open: c_l = 40 m/s (about 16 x 2 sqrt(g H1), so
+density errors stay near 1 %; the gas sets the time step, so a stiffer
+liquid costs nothing), c_g = 100 m/s, p_r = 1e4 Pa, tank height 0.3 m,
+gate thickness.
 
 Measured: the surge-front position past the gate against time and the
 highest liquid point (``results.json``).
@@ -33,13 +35,15 @@ H1, B1 = 0.15, 0.38      # deep water behind the gate (m)
 H2, B2 = 0.018, 0.76     # shallow water beyond it (m)
 HEIGHT = 0.3             # tank height (m)
 G = 9.81
+#: Particle spacing of the resolution levels (8/4/2/1 mm), m.
+LEVEL_SPACING = {0: 0.008, 1: 0.004, 2: 0.002, 3: 0.001}
 
 
 class DamBreakGate(TwoPhaseApplication):
     title = 'Dam break with a lifting gate'
     length_unit = (1.0, 'm')
     time_unit = (1.0, 's')
-    defaults = dict(c_liquid=25.0, c_gas=100.0, p_ref=1.0e4, tf=0.1,
+    defaults = dict(c_liquid=40.0, c_gas=100.0, p_ref=1.0e4, tf=0.1,
                     adaptive=True, cr_gas=1.2, cr_liquid=1.2)
     paper = dict(dx=0.001, dx_max=0.008, final_time=0.6)
     figure_times = (0.1, 0.2, 0.3, 0.4)
@@ -56,8 +60,25 @@ class DamBreakGate(TwoPhaseApplication):
                            dest='gate_speed', help='Lifting speed of the '
                            'gate, m/s, > 0 (default %(default)s).')
 
+        group.add_argument('--level', type=int, default=None, dest='level',
+                           help='Set --dx to resolution level N (0, 1, 2, 3: 8/4/2/1 mm).')
+        group.add_argument('--coarsest-level', type=int, default=None,
+                           dest='coarsest_level', help='Set --dx-max to '
+                           'level N.')
+
     def consume_scene_options(self):
         o = self.options
+        for name, dest in (('level', 'dx'), ('coarsest-level', 'dx_max')):
+            lev = getattr(o, name.replace('-', '_'))
+            if lev is None:
+                continue
+            if lev not in LEVEL_SPACING:
+                raise ValueError('%s must be one of %s, got %r' % (
+                    name, ', '.join(map(str, sorted(LEVEL_SPACING))), lev))
+            setattr(o, dest, LEVEL_SPACING[lev])
+        if o.level is not None and o.coarsest_level is None and \
+                o.dx_max < o.dx:
+            o.dx_max = o.dx
         if not 0 < o.dx <= H2 / 3 * (1 + 1e-9):
             raise ValueError('dx (finest spacing) must be in (0, %g] m (three'
                              ' rows in the shallow layer), got %r'

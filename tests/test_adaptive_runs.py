@@ -54,7 +54,10 @@ FINE = ['--nx', 40, '--ny', 24, '--dx', 2e-3]
 
 def test_column_collapse_adaptive_conserves_and_uses_fewer_particles(
         run, tmp_path):
-    app = run(BoxScene(fname='col'), tmp_path, *COLUMN, *FINE, '--adaptive', '--cr-gas', 1.2, '--coarsen', 2,
+    # The paper's gamma_m = 0.7 (below the hysteresis default at C_r = 1.2)
+    # so that merges happen too.
+    app = run(BoxScene(fname='col'), tmp_path, *COLUMN, *FINE, '--adaptive',
+              '--cr-gas', 1.2, '--gamma-m', 0.7, '--coarsen', 2,
               '--band-every', 20)
     tool = app.adaptivity_tool()
     assert tool.n_split + tool.n_merge > 10
