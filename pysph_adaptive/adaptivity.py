@@ -312,28 +312,37 @@ def split(props, idx, lam, dim, box=None, next_uid=0):
 def merge_pairs(points, h, uid, candidate, box):
     """Race-free merge pairs among ``candidate`` particles.
 
-    A pair is two candidates that are each other's nearest candidate and
+    A pair is two candidates that are each other's nearest particle --
+    among *all* particles of the phase, not only the candidates -- and
     closer than the support radius ``2h`` of both.  Pairs are disjoint, so
-    no particle merges twice in one pass.  Returns ``(keep, drop)`` index
+    no particle merges twice in one pass.  Because no other particle is
+    nearer to either partner than they are to each other (distance
+    ``d``), none lies within :math:`\sqrt{3}/2\,d` of the merged
+    particle at their centre of mass (equal masses); pairing among the
+    candidates alone could put the merged particle on top of a
+    non-candidate lying between them.  Returns ``(keep, drop)`` index
     arrays (into ``points``); ``keep`` has the lower ``uid``.
     """
     cand = np.flatnonzero(candidate)
+    e = np.zeros(0, dtype=int)
     if len(cand) < 2:
-        e = np.zeros(0, dtype=int)
         return e, e
-    (p,), boxsize = box.trees_coords(np.asarray(points, float)[cand])
+    candidate = np.asarray(candidate, bool)
+    (p,), boxsize = box.trees_coords(np.asarray(points, float))
     tree = cKDTree(p, boxsize=boxsize)
-    d, nb = tree.query(p, k=2)
+    d, nb = tree.query(p[cand], k=2)
     d, nb = d[:, 1], nb[:, 1]
-    me = np.arange(len(cand))
-    hc = np.asarray(h)[cand]
-    mutual = (nb < len(cand))
-    nb_safe = np.where(mutual, nb, 0)
-    mutual &= nb[nb_safe] == me
-    mutual &= (d < 2.0 * hc) & (d < 2.0 * hc[nb_safe])
-    uc = np.asarray(uid)[cand]
-    first = mutual & (uc < uc[nb_safe])
-    return cand[me[first]], cand[nb[first]]
+    ok = candidate[nb]
+    if not ok.any():
+        return e, e
+    _, back = tree.query(p[nb[ok]], k=2)
+    mutual = np.zeros(len(cand), bool)
+    mutual[ok] = back[:, 1] == cand[ok]
+    hh = np.asarray(h)
+    mutual &= (d < 2.0 * hh[cand]) & (d < 2.0 * hh[nb])
+    u = np.asarray(uid)
+    first = mutual & (u[cand] < u[nb])
+    return cand[first], nb[first]
 
 
 def merge(props, keep, drop, dim, box=None):

@@ -215,12 +215,36 @@ def test_merge_pairs_are_mutual_and_disjoint():
     assert len(np.unique(both)) == len(both)          # nobody merges twice
     assert np.all(cand[both])
     assert np.all(p['uid'][keep] < p['uid'][drop])    # lower id keeps
-    # Each pair is mutually nearest among the candidates.
-    c = np.flatnonzero(cand)
+    # Each pair is mutually nearest among all particles.
     for k, d in list(zip(keep, drop))[:40]:
-        dist = np.hypot(*(pts[c] - pts[k]).T)
-        dist[c == k] = np.inf
-        assert c[np.argmin(dist)] == d
+        for a, b in ((k, d), (d, k)):
+            dist = np.hypot(*(pts - pts[a]).T)
+            dist[a] = np.inf
+            assert np.argmin(dist) == b
+
+
+def test_merged_particle_never_lands_on_a_non_candidate():
+    """Candidates interleaved with non-candidates (alternate rows of a
+    lattice): a pair of candidates two rows apart would merge on top of
+    the non-candidate between them.  No other particle may come within
+    sqrt(3)/2 of the pair distance of a merged position."""
+    xs, ys = np.meshgrid(np.arange(30) * 1.0, np.arange(30) * 1.0)
+    rng = np.random.default_rng(5)
+    pts = np.column_stack([xs.ravel(), ys.ravel()]) + \
+        rng.normal(0, 0.02, (900, 2))
+    cand = (np.round(pts[:, 1]) % 2 == 0) & (np.round(pts[:, 0]) % 2 == 0)
+    h = np.full(900, 1.5)
+    keep, drop = merge_pairs(pts, h, np.arange(900), cand, Box(2))
+    assert len(keep) == 0      # no candidate is another's nearest particle
+    cand = np.round(pts[:, 1]) % 3 != 1    # rows 0,2 | 3,5 | ... adjacent
+    keep, drop = merge_pairs(pts, h, np.arange(900), cand, Box(2))
+    assert len(keep) > 20
+    mid = 0.5 * (pts[keep] + pts[drop])
+    sep = np.hypot(*(pts[keep] - pts[drop]).T)
+    for k, d, c, s in zip(keep, drop, mid, sep):
+        dist = np.hypot(*(pts - c).T)
+        dist[[k, d]] = np.inf
+        assert dist.min() >= np.sqrt(3) / 2 * s * (1 - 1e-12)
 
 
 def test_merge_conserves_mass_momentum_and_centre_of_mass():
