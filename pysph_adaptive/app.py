@@ -201,9 +201,70 @@ class TwoPhaseApplication(Application):
                 neighbour_count=o.neighbour_count)
         except ValueError as exc:
             self._fail(str(exc))
+        self._restart_data = None
+        if o.restart_file is not None:
+            self._restart_data = self._read_restart(o.restart_file)
 
     def consume_scene_options(self):
         """Read and validate scene-specific options (raise ValueError)."""
+
+    def _read_restart(self, fname):
+        """Load and check a restart file before anything is compiled."""
+        import os
+        from pysph.solver.utils import load
+        if not os.path.isfile(fname):
+            self._fail('restart-file: no such file %r' % fname)
+        try:
+            data = load(fname)
+            arrays = data['arrays']
+            sd = data['solver_data']
+            t, dt, count = float(sd['t']), float(sd['dt']), int(sd['count'])
+        except Exception as exc:
+            self._fail('restart-file: cannot read %r as a PySPH output file '
+                       '(%s: %s)' % (fname, type(exc).__name__, exc))
+        expected = set(self.effects.phases) | set(self.effects.solids)
+        if set(arrays) != expected:
+            self._fail('restart-file: %r holds arrays %s, this scene needs %s'
+                       % (fname, sorted(arrays), sorted(expected)))
+        for name, pa in arrays.items():
+            missing = [p for p in ('x', 'y', 'm', 'h', 'rho', 'u', 'v')
+                       if p not in pa.properties]
+            if name in self.effects.phases and missing:
+                self._fail('restart-file: array %r lacks %s' % (name,
+                                                                missing))
+        return data
+
+    def _create_particles(self, particle_factory, *args, **kw):
+        """PySPH's restart loads only the output properties; here the scene
+        is built as usual (for its reference counts and attributes), then
+        its arrays are replaced by the file's, completed with every
+        property and constant the scheme needs, and the solver resumes at
+        the file's time, step and dt.  Works after split/merge changed the
+        particle counts."""
+        restart = self.options.restart_file
+        if restart is None:
+            return super(TwoPhaseApplication, self)._create_particles(
+                particle_factory, *args, **kw)
+        self.options.restart_file = None
+        try:
+            super(TwoPhaseApplication, self)._create_particles(
+                particle_factory, *args, **kw)
+        finally:
+            self.options.restart_file = restart
+        data = self._restart_data
+        order = [pa.name for pa in self.particles]
+        arrays = [data['arrays'][name] for name in order]
+        self.scheme.setup_properties(arrays)
+        self.particles = arrays
+        sd = data['solver_data']
+        self.solver.t = float(sd['t'])
+        self.solver.dt = float(sd['dt']) * self.options.rescale_dt
+        self.solver.count = int(sd['count'])
+        integ = self.solver.integrator
+        if hasattr(integ, 'resume_accelerations'):
+            integ.resume_accelerations = all(
+                'au' in pa.output_property_arrays for pa in arrays
+                if pa.name in self.effects.phases)
 
     def adaptive_specs(self, ranges):
         """Adaptivity per phase from the options.

@@ -9,7 +9,28 @@ Predict-evaluate-correct, one force evaluation per step:
 Positions move with the particle velocity (no XSPH), so no equation is
 needed for dx/dt.
 """
+from pysph.sph.integrator import PECIntegrator
 from pysph.sph.integrator_step import IntegratorStep
+
+
+class RestartablePECIntegrator(PECIntegrator):
+    """PySPH's ``PECIntegrator`` that can resume a run exactly.
+
+    The predictor of a step uses the accelerations of the previous step's
+    evaluation (at its predicted half-step state), so they are part of the
+    state.  On a restart they and the per-particle time-step limits are read
+    from the file, and the solver's initial evaluation (at the restart
+    state, which would give different accelerations) is skipped once.
+    """
+
+    #: Set by the application when it resumes from a restart file.
+    resume_accelerations = False
+
+    def initial_acceleration(self, t, dt):
+        if self.resume_accelerations:
+            self.resume_accelerations = False
+            return
+        super(RestartablePECIntegrator, self).initial_acceleration(t, dt)
 
 
 class FluidStep(IntegratorStep):

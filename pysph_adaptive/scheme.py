@@ -31,9 +31,11 @@ FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
 SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
                'x0', 'y0', 'z0', 'u0', 'v0', 'w0', 'fx', 'fy', 'fz')
 FLUID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h', 'mu',
-                'ds_ref', 'split_axis', 'uid', 'pid', 'gid', 'tag']
-SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'h', 'V', 'pw0', 'pw1', 'pid',
-                'gid', 'tag']
+                'ds_ref', 'split_axis', 'uid', 'pid', 'gid', 'tag',
+                # the last evaluation, so that a restart resumes exactly
+                'au', 'av', 'aw', 'arho', 'dt_adapt']
+SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'rho', 'h', 'V', 'pw0', 'pw1', 'abx',
+                'aby', 'abz', 'pid', 'gid', 'tag']
 
 
 def add_fluid_properties(pa):
@@ -347,10 +349,10 @@ class YangKongScheme(Scheme):
 
     def configure_solver(self, kernel=None, integrator_cls=None,
                          extra_steppers=None, **kw):
-        from pysph.sph.integrator import PECIntegrator
         from pysph.solver.solver import Solver
         from .integrator import (FluidStep, FluidVariableHStep,
-                                 PrescribedMotionStep, RigidTranslationStep)
+                                 PrescribedMotionStep, RestartablePECIntegrator,
+                                 RigidTranslationStep)
         if kernel is None:
             kernel = YangKongKernel(dim=self.dim)
         step_cls = (FluidStep if self.effects.h_update == 'constant'
@@ -363,7 +365,8 @@ class YangKongScheme(Scheme):
                 steppers[name] = RigidTranslationStep()
         if extra_steppers:
             steppers.update(extra_steppers)
-        cls = integrator_cls if integrator_cls is not None else PECIntegrator
+        cls = (integrator_cls if integrator_cls is not None
+               else RestartablePECIntegrator)
         integrator = cls(**steppers)
         kw.setdefault('adaptive_timestep', True)
         self.solver = Solver(dim=self.dim, integrator=integrator,

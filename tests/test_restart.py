@@ -1,0 +1,66 @@
+"""--restart-file resumes a run exactly, also after split/merge changed
+the particle counts; bad restart files are refused before compiling."""
+import numpy as np
+import pytest
+from pysph.solver.utils import get_files, load
+
+from pysph_adaptive.testing import BoxScene
+
+# A flat interface at rest in a periodic box: the first band refresh
+# (step 20) splits and merges, so the file of step 100 has other counts
+# than the start.
+STATIC = ['--periodic', '--nx', 24, '--ny', 24, '--dx', 1e-3,
+          '--liquid-fraction', 0.3, '--c-liquid', 20, '--c-gas', 30,
+          '--p-ref', 60, '--adaptive', '--cr-gas', 1.2, '--gamma-m', 0.7,
+          '--coarsen', 2, '--band-every', 20, '--tf', 1, '--max-steps', 300,
+          '--pfreq', 100]
+
+
+def test_restart_after_split_merge_reproduces_the_run(run, tmp_path):
+    full = run(BoxScene(fname='full'), tmp_path / 'full', *STATIC)
+    steps, events = np.array(full.adaptivity_tool().event_history).T
+    assert events[steps <= 100].sum() > 0
+    files = get_files(str(tmp_path / 'full'), 'full')
+    start, mid = load(files[0])['arrays'], load(files[1])['arrays']
+    assert sum(len(mid[p].get('x')) != len(start[p].get('x'))
+               for p in ('liquid', 'gas')) > 0
+    run(BoxScene(fname='rest'), tmp_path / 'rest', *STATIC,
+        '--restart-file', files[1])
+    a = load(files[-1])
+    b = load(get_files(str(tmp_path / 'rest'), 'rest')[-1])
+    assert a['solver_data']['count'] == b['solver_data']['count'] == 300
+    assert a['solver_data']['t'] == b['solver_data']['t']
+    for ph in ('liquid', 'gas'):
+        pa, pb = a['arrays'][ph], b['arrays'][ph]
+        ia, ib = np.argsort(pa.get('uid')), np.argsort(pb.get('uid'))
+        assert np.array_equal(pa.get('uid')[ia], pb.get('uid')[ib])
+        for prop in ('x', 'y', 'u', 'v', 'rho', 'm', 'h'):
+            # Measured: bitwise equal (serial).
+            assert np.allclose(pa.get(prop)[ia], pb.get(prop)[ib], rtol=0,
+                               atol=1e-12 * np.abs(pa.get(prop)).max()), prop
+
+
+@pytest.mark.parametrize('content,msg', [
+    (None, 'no such file'),
+    (b'not an hdf5 file', 'cannot read'),
+])
+def test_bad_restart_file_is_refused(run, tmp_path, capsys, content, msg):
+    fname = tmp_path / 'restart.hdf5'
+    if content is not None:
+        fname.write_bytes(content)
+    with pytest.raises(SystemExit) as exc:
+        run(BoxScene(fname='bad'), tmp_path, *STATIC, '--restart-file',
+            fname)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert 'restart-file' in err and msg in err
+
+
+def test_restart_file_of_another_scene_is_refused(run, tmp_path, capsys):
+    run(BoxScene(fname='liq'), tmp_path, '--liquid-fraction', 1.0,
+        '--max-steps', 2, '--pfreq', 1)
+    other = get_files(str(tmp_path), 'liq')[-1]
+    with pytest.raises(SystemExit):
+        run(BoxScene(fname='two'), tmp_path / 'b', *STATIC, '--restart-file',
+            other)
+    assert 'this scene needs' in capsys.readouterr().err
