@@ -474,11 +474,15 @@ class AdaptiveResolution(Tool):
     record_every : int or None
         Steps between diagnostic records; ``None`` uses the solver's output
         interval ``pfreq``.
+    initial_refresh : bool
+        Refresh the bands when the tool is made (a new run).  A restarted
+        run keeps the file's ``ds_ref``, so it refreshes on the same steps
+        as the uninterrupted run.
     """
 
     def __init__(self, app, specs, rho_ref, dim, box, band_every=200,
                  adapt_every=1, merge_passes=2, n_reference=None,
-                 record_every=None, fname='results.npz'):
+                 record_every=None, fname='results.npz', initial_refresh=True):
         for ph, spec in specs.items():
             spec.validate(ph)
         for name, val in (('band_every', band_every),
@@ -512,8 +516,11 @@ class AdaptiveResolution(Tool):
         self.records = []
         uids = [pa.uid for pa in self.arrays.values() if len(pa.uid)]
         self.next_uid = int(max(u.max() for u in uids)) + 1 if uids else 0
-        self.update_bands()
-        self.record(0.0, 0)
+        if initial_refresh:
+            self.update_bands()
+        solver = getattr(app, 'solver', None)
+        self.record(solver.t if solver is not None else 0.0,
+                    solver.count if solver is not None else 0)
 
     # -- helpers ------------------------------------------------------------
     def _positions(self, pa):

@@ -20,7 +20,8 @@ from pysph.solver.application import Application
 from pysph.sph.scheme import add_bool_argument
 
 from .scene import H_UPDATES, default_gas, default_liquid
-from .scheme import CONTINUITY_ACROSS, NEIGHBOUR_COUNTS, YangKongScheme
+from .scheme import (CONTINUITY_ACROSS, MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS,
+                     YangKongScheme)
 from .scene import SceneEffects
 
 
@@ -104,6 +105,13 @@ class TwoPhaseApplication(Application):
                            help='N_i of Eqs. (8)-(9): the raw count '
                            '(default, as printed) or a smooth kernel '
                            'estimate.')
+        group.add_argument('--momentum-pressure', choices=MOMENTUM_PRESSURES,
+                           default=d.get('momentum_pressure', 'absolute'),
+                           dest='momentum_pressure', help='Pressure in the '
+                           'momentum equation: absolute (Eq. 12 as printed) '
+                           'or gauge (p - p_r; a uniform pressure then '
+                           'exerts no force on disordered particles) '
+                           '(default %(default)s).')
         group.add_argument('--cfl-acoustic', type=float, default=0.25,
                            dest='cfl_acoustic', help='Safety factor of the '
                            'acoustic time-step limit, (0, 1].')
@@ -198,7 +206,8 @@ class TwoPhaseApplication(Application):
                 continuity_across=o.continuity_across,
                 band_every=o.band_every, adapt_every=o.adapt_every,
                 interface_eps=o.interface_eps,
-                neighbour_count=o.neighbour_count)
+                neighbour_count=o.neighbour_count,
+                momentum_pressure=o.momentum_pressure)
         except ValueError as exc:
             self._fail(str(exc))
         self._restart_data = None

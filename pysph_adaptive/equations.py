@@ -131,10 +131,20 @@ class MomentumPressure(Equation):
     r"""**Pressure term of the momentum equation** -- Eq. (12) of Yang & Kong.
 
     .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\sum_j m_j
-              \frac{p_i + p_j}{\rho_i \rho_j} \nabla_i \bar W_{ij}
+              \frac{p_i + p_j - 2 p_b}{\rho_i \rho_j} \nabla_i \bar W_{ij}
 
     Antisymmetric in :math:`i, j`, so total momentum is conserved.
+    ``p_b = 0`` is Eq. (12) as printed.  With ``p_b = p_r`` (gauge
+    pressure) a uniform pressure exerts no force: in the exact gradient it
+    never does, but in the SPH sum it does wherever the particles do not
+    tile space evenly (disorder, band edges, walls), by about
+    :math:`2 p_r / (\rho h)` -- 1.5e7 m/s^2 in air at p_r = 1e4 Pa and
+    h = 0.15 mm, against 1.5e4 in water.
     """
+
+    def __init__(self, dest, sources, p_b=0.0):
+        self.p_b = p_b
+        super(MomentumPressure, self).__init__(dest, sources)
 
     def initialize(self, d_idx, d_au, d_av, d_aw):
         d_au[d_idx] = 0.0
@@ -143,7 +153,7 @@ class MomentumPressure(Equation):
 
     def loop(self, d_idx, s_idx, d_rho, s_rho, d_p, s_p, s_m, d_au, d_av, d_aw,
              DWI, DWJ):
-        fac = -0.5 * s_m[s_idx] * (d_p[d_idx] + s_p[s_idx]) / (d_rho[d_idx] * s_rho[s_idx])  # Eq. (12)
+        fac = -0.5 * s_m[s_idx] * (d_p[d_idx] + s_p[s_idx] - 2.0 * self.p_b) / (d_rho[d_idx] * s_rho[s_idx])  # Eq. (12)
         d_au[d_idx] += fac * (DWI[0] + DWJ[0])
         d_av[d_idx] += fac * (DWI[1] + DWJ[1])
         d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
@@ -189,10 +199,13 @@ class MomentumPressureSolid(Equation):
     :math:`m_w/\rho_w = V_w`; :math:`p_w^{(k)}` is the wall pressure
     extrapolated from phase :math:`k` of the destination
     (:class:`SolidWallPressure`), held in ``pw0`` (liquid) or ``pw1`` (gas).
+    ``p_b`` is subtracted from both pressures as in
+    :class:`MomentumPressure`.
     """
 
-    def __init__(self, dest, sources, slot=0):
+    def __init__(self, dest, sources, slot=0, p_b=0.0):
         self.slot = slot
+        self.p_b = p_b
         super(MomentumPressureSolid, self).__init__(dest, sources)
 
     def initialize(self, d_idx, d_au, d_av, d_aw):
@@ -206,7 +219,7 @@ class MomentumPressureSolid(Equation):
             pw = s_pw0[s_idx]
         else:
             pw = s_pw1[s_idx]
-        fac = -0.5 * s_V[s_idx] * (d_p[d_idx] + pw) / d_rho[d_idx]  # Eq. (12)
+        fac = -0.5 * s_V[s_idx] * (d_p[d_idx] + pw - 2.0 * self.p_b) / d_rho[d_idx]  # Eq. (12)
         d_au[d_idx] += fac * (DWI[0] + DWJ[0])
         d_av[d_idx] += fac * (DWI[1] + DWJ[1])
         d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
@@ -228,8 +241,9 @@ class FluidPressureForceOnSolid(Equation):
     force.
     """
 
-    def __init__(self, dest, sources, slot=0):
+    def __init__(self, dest, sources, slot=0, p_b=0.0):
         self.slot = slot
+        self.p_b = p_b
         super(FluidPressureForceOnSolid, self).__init__(dest, sources)
 
     def initialize(self, d_idx, d_fx, d_fy, d_fz):
@@ -243,7 +257,7 @@ class FluidPressureForceOnSolid(Equation):
             pw = d_pw0[d_idx]
         else:
             pw = d_pw1[d_idx]
-        fac = -0.5 * s_m[s_idx] * d_V[d_idx] * (s_p[s_idx] + pw) / s_rho[s_idx]  # Eq. (12)
+        fac = -0.5 * s_m[s_idx] * d_V[d_idx] * (s_p[s_idx] + pw - 2.0 * self.p_b) / s_rho[s_idx]  # Eq. (12)
         d_fx[d_idx] += fac * (DWI[0] + DWJ[0])
         d_fy[d_idx] += fac * (DWI[1] + DWJ[1])
         d_fz[d_idx] += fac * (DWI[2] + DWJ[2])

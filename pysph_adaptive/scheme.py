@@ -19,6 +19,10 @@ from . import equations as eq
 #: Forms of the continuity equation for pairs of unlike phases.
 CONTINUITY_ACROSS = ('one-way', 'lighter', 'volume', 'mass')
 
+#: Pressure in the momentum equation: absolute (Eq. 12 as printed) or
+#: gauge (minus p_r).
+MOMENTUM_PRESSURES = ('absolute', 'gauge')
+
 #: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
 NEIGHBOUR_COUNTS = ('smooth', 'count')
 
@@ -135,6 +139,10 @@ class YangKongScheme(Scheme):
         Strength of :class:`~pysph_adaptive.equations.InterfacePressureRepulsion`
         between unlike phases, in [0, 1]; 0 (off) by default in the scheme,
         the scenes switch it on.
+    momentum_pressure : str
+        ``'absolute'`` (Eq. (12) as printed, :math:`p_i + p_j`) or
+        ``'gauge'`` (:math:`p_i + p_j - 2p_r`; see
+        :class:`~pysph_adaptive.equations.MomentumPressure`).
     neighbour_count : str
         ``'count'`` (default, the raw count as printed) or ``'smooth'``
         (kernel estimate of :math:`N_i`); see
@@ -151,7 +159,7 @@ class YangKongScheme(Scheme):
                  zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
                  cfl_visc=0.125, continuity_across='lighter',
                  band_every=200, adapt_every=1, interface_eps=0.0,
-                 neighbour_count='count'):
+                 neighbour_count='count', momentum_pressure='absolute'):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
@@ -170,6 +178,7 @@ class YangKongScheme(Scheme):
         self.adapt_every = adapt_every
         self.interface_eps = interface_eps
         self.neighbour_count = neighbour_count
+        self.momentum_pressure = momentum_pressure
         self.validate()
         super(YangKongScheme, self).__init__(
             fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
@@ -208,6 +217,9 @@ class YangKongScheme(Scheme):
         _check(self.neighbour_count in NEIGHBOUR_COUNTS, "neighbour_count "
                "must be one of %s, got %r" % (', '.join(NEIGHBOUR_COUNTS),
                                               self.neighbour_count))
+        _check(self.momentum_pressure in MOMENTUM_PRESSURES,
+               "momentum_pressure must be one of %s, got %r"
+               % (', '.join(MOMENTUM_PRESSURES), self.momentum_pressure))
         for name in ('band_every', 'adapt_every'):
             val = getattr(self, name)
             _check(int(val) == val and val >= 1, "%s must be an integer >= 1"
@@ -286,6 +298,7 @@ class YangKongScheme(Scheme):
             groups.append(Group(equations=wall, real=False,
                                 name='wall_pressure'))
 
+        p_b = self.p_ref if self.momentum_pressure == 'gauge' else 0.0
         forces = []
         for f in fluids:
             others = [o for o in fluids if o != f]
@@ -303,14 +316,14 @@ class YangKongScheme(Scheme):
                     forces.append(cls(dest=f, sources=others))
             if solids:
                 forces.append(eq.ContinuitySolid(dest=f, sources=solids))
-            forces.append(eq.MomentumPressure(dest=f, sources=fluids))
+            forces.append(eq.MomentumPressure(dest=f, sources=fluids, p_b=p_b))
             unlike = [o for o in fluids if o != f]
             if unlike and self.interface_eps > 0:
                 forces.append(eq.InterfacePressureRepulsion(
                     dest=f, sources=unlike, eps=self.interface_eps))
             if solids:
                 forces.append(eq.MomentumPressureSolid(
-                    dest=f, sources=solids, slot=fx.slot(f)))
+                    dest=f, sources=solids, slot=fx.slot(f), p_b=p_b))
             if fx.artificial_viscosity:
                 forces.append(eq.MonaghanArtificialViscosity(dest=f,
                                                              sources=fluids))
@@ -341,7 +354,8 @@ class YangKongScheme(Scheme):
             if motion != 'rigid':
                 continue
             forces.extend(eq.FluidPressureForceOnSolid(
-                dest=body, sources=[f], slot=fx.slot(f)) for f in fluids)
+                dest=body, sources=[f], slot=fx.slot(f), p_b=p_b)
+                for f in fluids)
             forces.append(eq.RigidBodyAcceleration(
                 dest=body, sources=None, gx=g[0], gy=g[1], gz=g[2]))
         groups.append(Group(equations=forces, real=True, name='forces'))
@@ -384,7 +398,8 @@ class YangKongScheme(Scheme):
                          self.phase_props.items()},
                 dim=self.dim, box=Box.from_domain(app.domain, self.dim),
                 band_every=self.band_every, adapt_every=self.adapt_every,
-                n_reference=getattr(app, 'n_reference', None)))
+                n_reference=getattr(app, 'n_reference', None),
+                initial_refresh=getattr(app, '_restart_data', None) is None))
         if self.effects.shepard_every > 0:
             from .tools import ShepardReinitialisation
             tools.append(ShepardReinitialisation(

@@ -7,19 +7,20 @@ from pysph.solver.utils import get_files, load
 from pysph_adaptive.testing import BoxScene
 
 # A flat interface at rest in a periodic box: the first band refresh
-# (step 20) splits and merges, so the file of step 100 has other counts
-# than the start.
+# (step 20) splits and merges, so the file of step 90 has other counts
+# than the start; 90 is between band refreshes (every 20 steps), so the
+# restarted run must keep the file's reference spacings.
 STATIC = ['--periodic', '--nx', 24, '--ny', 24, '--dx', 1e-3,
           '--liquid-fraction', 0.3, '--c-liquid', 20, '--c-gas', 30,
           '--p-ref', 60, '--adaptive', '--cr-gas', 1.2, '--gamma-m', 0.7,
           '--coarsen', 2, '--band-every', 20, '--tf', 1, '--max-steps', 300,
-          '--pfreq', 100]
+          '--pfreq', 90]
 
 
 def test_restart_after_split_merge_reproduces_the_run(run, tmp_path):
     full = run(BoxScene(fname='full'), tmp_path / 'full', *STATIC)
     steps, events = np.array(full.adaptivity_tool().event_history).T
-    assert events[steps <= 100].sum() > 0
+    assert events[steps <= 90].sum() > 0
     files = get_files(str(tmp_path / 'full'), 'full')
     start, mid = load(files[0])['arrays'], load(files[1])['arrays']
     assert sum(len(mid[p].get('x')) != len(start[p].get('x'))
