@@ -1,4 +1,4 @@
-"""Water entry of a horizontal cylinder (Yang & Kong Sec. 4.4); quick default: adaptive 5 -> 20 mm, t = 0.05 s, about 5 min on 2 cores with --openmp.
+"""Water entry of a horizontal cylinder (Yang & Kong Sec. 4.4); quick default: adaptive liquid 5 -> 20 mm, gas 5 mm, t = 0.025 s, about 6 min on 2 cores with --openmp.
 
 A cylinder of diameter D = 0.11 m touches still water 0.5 m deep with
 U0 = 2.955 m/s downwards, in air.  The cylinder is a rigid body moving
@@ -6,8 +6,16 @@ under the fluid's pressure force and gravity (translation only), with
 density ``--body-density`` (default 500 kg/m^3, the half-buoyant cylinder
 of Greenhow & Lin); ``--prescribed-speed`` moves it at constant U0
 instead.  The tank, 1.0 m wide and 0.8 m high, is closed by solid walls.
-Both phases adapt around the liquid-gas interface with C_r = 1.2 between
-``--dx`` and ``--dx-max`` (paper: 1 to 16 mm, ``--paper``).
+The liquid adapts around the liquid-gas interface with C_r = 1.2 between
+``--dx`` and ``--dx-max`` (paper: 1 to 16 mm, ``--paper``, both phases).
+
+Known limits (measured at the quick size, docs/scenes.md): with the gas
+adaptive too (``--cr-gas 1.2``, the paper's setting) the run diverges at
+t = 0.013 s in the thin air layer next to the cylinder, so the quick
+default keeps the gas uniform at the finest spacing; with it, the jet that
+climbs the cylinder and reaches its top diverges at t = 0.027 s, so the
+quick default ends at 0.025 s (penetration about half a diameter).
+Uniform 10 mm (``--no-adaptive --dx 0.01``) runs to 0.05 s.
 
 Run::
 
@@ -50,9 +58,9 @@ class CylinderWaterEntry(TwoPhaseApplication):
     title = 'Water entry of a cylinder'
     length_unit = (1.0, 'm')
     time_unit = (1.0, 's')
-    defaults = dict(c_liquid=60.0, c_gas=100.0, p_ref=1.0e4, tf=0.05,
-                    adaptive=True, cr_gas=1.2, cr_liquid=1.2)
-    paper = dict(dx=0.001, dx_max=0.016, final_time=0.2)
+    defaults = dict(c_liquid=60.0, c_gas=100.0, p_ref=1.0e4, tf=0.025,
+                    adaptive=True, cr_gas=1.0, cr_liquid=1.2)
+    paper = dict(dx=0.001, dx_max=0.016, final_time=0.2, cr_gas=1.2)
     figure_times = (0.02, 0.05, 0.1, 0.15)
 
     def add_scene_options(self, group):

@@ -88,12 +88,18 @@ class StabilityMonitor(Tool):
     every : int or None
         Check every this many steps; ``None`` = at each output step.
     dim : int
+    bulk_neighbours : float
+        The density check covers particles with at least this many
+        neighbours (``nnbr``, from the h update; default 14, half of
+        :math:`N_r`).  A splash droplet of a few particles has no
+        meaningful SPH density; the speed, bounds and NaN checks watch it.
+        With constant h (no neighbour count) every particle is checked.
     """
 
     def __init__(self, app, rho_ref, max_density_error, max_speed,
                  bounds=None, max_mixed_fraction=0.02,
                  count_bounds=(0.05, 20.0), every=None, dim=2,
-                 margin=0.0):
+                 margin=0.0, bulk_neighbours=14.0):
         _check(max_speed is not None, "max_speed must be given (m/s)")
         check_settings(max_speed, max_density_error, every)
         _check(0 <= max_mixed_fraction <= 1, "max_mixed_fraction must be in "
@@ -108,6 +114,7 @@ class StabilityMonitor(Tool):
         self.count_bounds = count_bounds
         self.every = every
         self.dim = dim
+        self.bulk_neighbours = bulk_neighbours
         self.arrays = list(app.particles)
         self.fluids = [pa for pa in self.arrays if pa.name in self.rho_ref]
         self.mass0 = {pa.name: float(np.sum(pa.m)) for pa in self.fluids}
@@ -132,6 +139,8 @@ class StabilityMonitor(Tool):
                 if len(bad):
                     return self._report('non-finite %s' % prop, pa, bad)
             err = np.abs(pa.rho / self.rho_ref[name] - 1.0)
+            if 'nnbr' in pa.properties and np.any(pa.nnbr > 0):
+                err = np.where(pa.nnbr >= self.bulk_neighbours, err, 0.0)
             self._extreme(name, 'max_density_error', err.max() if n else 0)
             bad = np.flatnonzero(err > self.max_density_error[name])
             if len(bad):

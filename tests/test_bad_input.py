@@ -34,3 +34,39 @@ def test_drop_impact_rejects_bad_input(tmp_path, capsys, args, match):
     assert re.search(match, err), err
     # nothing was compiled or written: no output files
     assert not list(tmp_path.glob('*.hdf5')) and not list(tmp_path.glob('*.npz'))
+
+
+# Every scene: (module, class, arguments, message)
+SCENE_CASES = [
+    ('drop_impact_dry', 'DropImpactDry', ['--drops', '4'], 'drops must be 1, 2 or 3'),
+    ('drop_impact_dry', 'DropImpactDry', ['--dx', '0'], 'dx .* must be > 0'),
+    ('drop_impact_dry', 'DropImpactDry', ['--tf', '0'], r'tf \(end time\) must be > 0'),
+    ('drop_impact_pool', 'DropImpactPool', ['--cr-liquid', '1.3'], r'cr-liquid .* \[1, 1.2\]'),
+    ('drop_impact_pool', 'DropImpactPool', ['--c-liquid=-1'], 'liquid: sound speed c must be > 0'),
+    ('drop_impact_pool', 'DropImpactPool', ['--p-ref=-1'], 'p_ref must be >= 0'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--body-density', '0'], 'body-density must be > 0'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--dx', '0.02'], r'dx \(finest spacing\) must be in \(0, 0.011\]'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--dx-max', '0.001'], 'dx-max must be in'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--level', '7'], 'level must be one of 0, 1, 2, 3, 4'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--U0=-1'], 'U0'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--gamma-m', '0'], r'gamma_m .* \(0, 1\)'),
+    ('dam_break_gate', 'DamBreakGate', ['--gate-speed', '0'], 'gate-speed must be > 0'),
+    ('dam_break_gate', 'DamBreakGate', ['--dx', '0.01'], 'three rows in the shallow layer'),
+    ('dam_break_gate', 'DamBreakGate', ['--cr-gas', '2'], r'cr-gas .* \[1, 1.2\]'),
+    ('dam_break_gate', 'DamBreakGate', ['--tf=-0.1'], r'tf \(end time\) must be > 0'),
+    ('dam_break_gate', 'DamBreakGate', ['--momentum-pressure', 'x'], 'invalid choice'),
+]
+
+
+@pytest.mark.parametrize('module, cls, args, match', SCENE_CASES)
+def test_every_scene_rejects_bad_input(tmp_path, capsys, module, cls, args,
+                                       match):
+    import importlib
+    import re
+    app = getattr(importlib.import_module(module), cls)()
+    with pytest.raises(SystemExit) as exc:
+        app.run(['-d', str(tmp_path), '-q'] + args)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert re.search(match, err), err
+    assert not list(tmp_path.glob('*.hdf5'))
