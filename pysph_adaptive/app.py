@@ -92,7 +92,8 @@ class TwoPhaseApplication(Application):
                            dest='shepard_every', help='Shepard density '
                            're-initialisation (Eq. 17) every N steps; 0 = off.')
         group.add_argument('--continuity-across', choices=CONTINUITY_ACROSS,
-                           default='lighter', dest='continuity_across',
+                           default=d.get('continuity_across', 'lighter'),
+                           dest='continuity_across',
                            help='Continuity form for liquid-gas pairs '
                            '(default %(default)s).')
         group.add_argument('--interface-eps', type=float,

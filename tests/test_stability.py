@@ -1,0 +1,122 @@
+"""Hard cases stay numerically stable, or are stopped cleanly.
+
+Marker ``stability``.  The CI suite runs the fast ones (a long static tank,
+the fast-drop limit case); ``python -m pytest -m stability tests`` runs all,
+including the scenes at quick size over the adaptive numbers and the
+aggressive ends of the split/merge parameters (tens of minutes).
+"""
+import importlib
+import json
+
+import numpy as np
+import pytest
+from pysph.solver.utils import get_files, load
+
+from pysph_adaptive.monitors import EXIT_STATUS
+from pysph_adaptive.testing import BoxScene
+
+pytestmark = pytest.mark.stability
+
+FLUIDS = ('liquid', 'gas')
+
+# Two layers at rest under gravity in a closed tank, gas adaptive.
+TANK = ['--nx', 24, '--ny', 24, '--dx', 1e-3, '--liquid-fraction', 0.4,
+        '--gravity', 9.81, '--c-liquid', 20, '--c-gas', 60, '--p-ref', 200,
+        '--adaptive', '--cr-gas', 1.2, '--coarsen', 2, '--band-every', 20,
+        '--tf', 10]
+
+
+def test_static_tank_long_run(run, tmp_path):
+    """4000 steps, 10 x the other tank tests.  Measured: count constant,
+    spurious speed 0.047 m/s in the water and 5.8 m/s in the air (the
+    air's sound speed is 60 m/s; docs/stability.md)."""
+    app = run(BoxScene(fname='tank'), tmp_path, *TANK, '--max-steps', 4000,
+              '--pfreq', 1000, '--monitor-every', 100)
+    assert app.solver.count == 4000
+    mon = app.stability_monitor()
+    assert mon.checks == 40
+    assert mon.extremes['liquid']['max_speed'] < 0.1
+    assert mon.extremes['gas']['max_speed'] < 10.0
+    assert mon.extremes['liquid']['max_density_error'] < 0.01
+    files = get_files(str(tmp_path), 'tank')
+    first, last = load(files[0])['arrays'], load(files[-1])['arrays']
+    for ph in FLUIDS:
+        n0, n1 = len(first[ph].get('x')), len(last[ph].get('x'))
+        assert abs(n1 - n0) <= 0.02 * n0, (ph, n0, n1)
+        m0 = first[ph].get('m').sum()
+        assert abs(last[ph].get('m').sum() - m0) <= 1e-12 * m0
+
+
+def test_fast_drop_ends_cleanly(run, tmp_path):
+    """The wet film at twice the paper's impact speed, through the
+    impact: it must either finish with finite fields or be stopped by a
+    monitor (exit status 3) with a readable last good state and a
+    report -- never NaN output or a crash."""
+    from drop_impact_wet import DropImpactWet
+    app = DropImpactWet(fname='fast')
+    try:
+        run(app, tmp_path, '--U0', 10, '--level', 0, '--no-adaptive',
+            '--tf', 0.3e-3, '--pfreq', 200, '--monitor-every', 20)
+        stopped = False
+    except SystemExit as exc:
+        assert exc.code == EXIT_STATUS
+        stopped = True
+    files = get_files(str(tmp_path), 'fast')
+    for f in files:
+        data = load(f)['arrays']
+        for ph in FLUIDS:
+            for prop in ('x', 'y', 'u', 'v', 'rho'):
+                assert np.all(np.isfinite(data[ph].get(prop))), (f, prop)
+    if stopped:
+        report = json.loads((tmp_path / 'stability_report.json').read_text())
+        assert report['check'] and report['last_good']['file']
+        good = [f for f in files if 'last_good' in f]
+        assert len(good) == 1
+        assert load(good[0])['solver_data']['count'] == \
+            report['last_good']['count']
+
+
+# -- the full set (long) ---------------------------------------------------
+QUICK_SCENES = [
+    ('drop_impact_wet', 'DropImpactWet', 'gas'),
+    ('drop_impact_dry', 'DropImpactDry', 'gas'),
+    ('drop_impact_pool', 'DropImpactPool', 'both'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', 'liquid'),
+    ('dam_break_gate', 'DamBreakGate', 'both'),
+]
+VARIANTS = [
+    ('cr1.05', ['1.05']), ('cr1.1', ['1.1']), ('cr1.2', ['1.2']),
+    ('gamma-limits', ['1.2', '--gamma-s', '1.3', '--gamma-m', '0.6']),
+    ('lambda0.5', ['1.2', '--split-lambda', '0.5']),
+    ('lambda0.7', ['1.2', '--split-lambda', '0.7']),
+]
+
+
+def _cr_args(which, cr_and_more):
+    cr, more = cr_and_more[0], cr_and_more[1:]
+    args = []
+    if which in ('gas', 'both'):
+        args += ['--cr-gas', cr]
+    if which in ('liquid', 'both'):
+        args += ['--cr-liquid', cr]
+    return args + more
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('variant', VARIANTS, ids=[v[0] for v in VARIANTS])
+@pytest.mark.parametrize('scene', QUICK_SCENES, ids=[s[0] for s in
+                                                      QUICK_SCENES])
+def test_quick_scene_stays_stable(run, tmp_path, scene, variant):
+    """Each scene's quick default with each adaptive number and the
+    aggressive ends of gamma_s, gamma_m and lambda: no monitor fires,
+    mass per phase exact, density error inside the monitor's bounds."""
+    module, cls, which = scene
+    app = getattr(importlib.import_module(module), cls)(fname=module)
+    run(app, tmp_path, '--openmp', *_cr_args(which, variant[1]))
+    mon = app.stability_monitor()
+    assert mon.extremes['liquid']['max_density_error'] < 0.1
+    files = get_files(str(tmp_path), module)
+    first, last = load(files[0])['arrays'], load(files[-1])['arrays']
+    for ph in FLUIDS:
+        m0 = first[ph].get('m').sum()
+        assert abs(last[ph].get('m').sum() - m0) <= 1e-12 * m0
