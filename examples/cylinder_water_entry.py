@@ -196,5 +196,4 @@ class CylinderWaterEntry(TwoPhaseApplication):
 
 if __name__ == '__main__':
     app = CylinderWaterEntry()
-    app.run()
-    app.post_process(app.info_filename)
+    app.run_scene()

@@ -193,5 +193,4 @@ class DamBreakGate(TwoPhaseApplication):
 
 if __name__ == '__main__':
     app = DamBreakGate()
-    app.run()
-    app.post_process(app.info_filename)
+    app.run_scene()

@@ -45,5 +45,4 @@ class DropImpactDry(DropImpact):
 
 if __name__ == '__main__':
     app = DropImpactDry()
-    app.run()
-    app.post_process(app.info_filename)
+    app.run_scene()

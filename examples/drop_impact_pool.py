@@ -49,5 +49,4 @@ class DropImpactPool(DropImpact):
 
 if __name__ == '__main__':
     app = DropImpactPool()
-    app.run()
-    app.post_process(app.info_filename)
+    app.run_scene()

@@ -42,5 +42,4 @@ class DropImpactWet(DropImpact):
 
 if __name__ == '__main__':
     app = DropImpactWet()
-    app.run()
-    app.post_process(app.info_filename)
+    app.run_scene()

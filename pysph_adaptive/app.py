@@ -489,6 +489,19 @@ class TwoPhaseApplication(Application):
             print('pysph_adaptive: wrote', fname)
 
     # -- run summary ----------------------------------------------------
+    def run_scene(self, argv=None):
+        """Run, then write the results and pictures -- also when a monitor
+        stopped the run (from the output written until then), keeping the
+        monitor's exit status."""
+        from .monitors import EXIT_STATUS
+        try:
+            self.run(argv)
+        except SystemExit as exc:
+            if exc.code == EXIT_STATUS and self.output_files:
+                self.post_process(self.info_filename)
+            raise
+        self.post_process(self.info_filename)
+
     def run(self, argv=None):
         t0 = time.perf_counter()
         super(TwoPhaseApplication, self).run(argv)
@@ -505,6 +518,12 @@ class TwoPhaseApplication(Application):
                      % (tool.n_split, tool.n_merge, 100.0 * tool.share))
         self.summary = dict(t=float(self.solver.t), steps=int(self.solver.count),
                             particles=counts, wall_time=self.wall_time)
+        mon = self.stability_monitor()
+        if mon is not None:
+            self.summary['monitor_extremes'] = mon.extremes
+        if tool is not None:
+            self.summary.update(splits=tool.n_split, merges=tool.n_merge,
+                                adaptivity_share=tool.share)
         print('pysph_adaptive: %s done: t = %.4g s, %d steps, particles %s, '
               'wall time %.1f s%s' % (self.__class__.__name__, self.solver.t,
                                       self.solver.count, counts,

@@ -188,17 +188,18 @@ class DropImpact(TwoPhaseApplication):
     def crown(self, arrays):
         """Crown height above the undisturbed surface and crown width.
 
-        Height: the highest liquid outside the drop's footprint
-        (|x - x_c| > D/2) above the film surface.  Width: twice the largest
-        |x - x_c| of liquid more than one spacing above the surface.
-        Before the impact the height is that of the flat film (about 0)
-        and the width is the drop's diameter.
+        Height: how far the highest liquid particle outside the drop's
+        footprint (|x - x_c| > D/2) lies above the film's initial top row
+        (at H_f - dx/2).  Width: twice the largest |x - x_c| of liquid more
+        than one spacing above that row.  Before the impact the height is
+        about 0 and the width is the drop's diameter.
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')
         xc = 0.5 * self.width
+        top_row = self.film - 0.5 * self.dx
         out = np.abs(x - xc) > 0.5 * self.diameter
-        height = (y[out].max() - self.film) if out.any() else np.nan
-        above = y > self.film + self.dx
+        height = (y[out].max() - top_row) if out.any() else np.nan
+        above = y > top_row + self.dx
         width = 2 * np.abs(x[above] - xc).max() if above.any() else np.nan
         return height, width
