@@ -1,4 +1,4 @@
-"""Dam break with a lifting gate (Yang & Kong Sec. 4.5); quick default: adaptive 4 -> 16 mm, t = 0.035 s (gate 35 mm up), about 8 min on 2 cores with --openmp.
+"""Dam break with a lifting gate (Yang & Kong Sec. 4.5); quick default: adaptive 4 -> 16 mm, t = 0.035 s (gate 35 mm up), about 4 min on 2 cores with --openmp.
 
 Water H1 = 0.15 m deep and B1 = 0.38 m wide is held by a gate; beyond it
 lies a shallow layer H2 = 0.018 m deep and B2 = 0.76 m wide.  The gate

@@ -1,4 +1,4 @@
-"""Drop impact on a deep pool (Yang & Kong Sec. 4.3); quick default: adaptive gas and liquid Level 1 -> 0, t = 0.15 ms, about 3 min on 2 cores with --openmp.
+"""Drop impact on a deep pool (Yang & Kong Sec. 4.3); quick default: adaptive gas and liquid Level 1 -> 0, t = 0.15 ms, about 4 min on 2 cores with --openmp.
 
 A water drop (D = 1 mm) hits a pool of depth 10D at U0 = 5 m/s in air;
 domain 20D x 20D, periodic sides, mirror top.  Both phases adapt, with

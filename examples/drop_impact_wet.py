@@ -1,4 +1,4 @@
-"""Drop impact on a wet surface (Yang & Kong Sec. 4.1); quick default: adaptive gas Level 1 -> 0, t = 0.1 ms (just before contact), about 1 min on 2 cores with --openmp.
+"""Drop impact on a wet surface (Yang & Kong Sec. 4.1); quick default: adaptive gas Level 1 -> 0, t = 0.1 ms (just before contact), about 3 min on 2 cores with --openmp.
 
 A water drop (D = 1 mm) hits a film of depth D/4 at U0 = 5 m/s in air.
 Domain 20D x 10D, periodic left and right, mirror top, solid bottom.  The
