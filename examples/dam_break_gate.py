@@ -165,6 +165,7 @@ class DamBreakGate(TwoPhaseApplication):
                              (np.arange(ny) + 0.5) * o.dx)
         arrays.append(make_solid('gate', gx.ravel(), gy.ravel(), o.dx,
                                  v=o.gate_speed))
+        self.gate_y0 = gy.ravel().copy()
         self.scheme.setup_properties(arrays)
         return arrays
 

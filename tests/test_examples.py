@@ -13,7 +13,7 @@ SCENES = [
     ('drop_impact_dry', 'DropImpactDry', ['--drops', '3']),
     ('drop_impact_pool', 'DropImpactPool', []),
     ('cylinder_water_entry', 'CylinderWaterEntry',
-     ['--dx', '0.011', '--dx-max', '0.022']),
+     ['--dx', '0.008', '--dx-max', '0.032']),
     ('dam_break_gate', 'DamBreakGate', ['--dx', '0.006', '--dx-max', '0.024']),
 ]
 FLUIDS = ('liquid', 'gas')
@@ -50,7 +50,7 @@ def test_rigid_cylinder_falls_and_feels_the_water(run, tmp_path):
     than free fall would make it."""
     from cylinder_water_entry import CylinderWaterEntry, G, U0
     app = CylinderWaterEntry(fname='cyl')
-    run(app, tmp_path, '--max-steps', 40, '--dx', 0.011, '--dx-max', 0.022,
+    run(app, tmp_path, '--max-steps', 40, '--dx', 0.008, '--dx-max', 0.032,
         '--pfreq', 40)
     cyl = app.particles[[pa.name for pa in app.particles].index('cylinder')]
     v = -cyl.v
@@ -65,10 +65,11 @@ def test_gate_lifts_at_its_speed(run, tmp_path):
     run(app, tmp_path, '--max-steps', 10, '--dx', 0.006, '--dx-max', 0.024,
         '--gate-speed', 2.0, '--pfreq', 10)
     gate = app.particles[[pa.name for pa in app.particles].index('gate')]
-    y0 = load(get_files(str(tmp_path), 'dam')[0])['arrays']['gate'].get('y')
-    assert np.allclose(gate.v, 2.0)
-    assert np.allclose(gate.y - y0, 2.0 * app.solver.t, rtol=1e-9,
-                       atol=1e-12)
+    disp = gate.y - app.gate_y0
+    assert np.allclose(gate.v, 2.0), gate.v
+    assert np.ptp(disp) < 1e-12, np.ptp(disp)          # moves as one
+    assert abs(disp.mean() - 2.0 * app.solver.t) < 1e-9 * app.solver.t, \
+        (disp.mean(), 2.0 * app.solver.t)
 
 
 def test_scene_list():
