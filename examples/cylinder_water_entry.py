@@ -64,13 +64,8 @@ class CylinderWaterEntry(TwoPhaseApplication):
     figure_times = (0.02, 0.05, 0.1, 0.15)
 
     def add_scene_options(self, group):
-        group.add_argument('--dx', type=float, default=0.005, dest='dx',
-                           help='Finest particle spacing (interface, '
-                           'cylinder), m (default %(default)s).')
-        group.add_argument('--dx-max', type=float, default=0.02,
-                           dest='dx_max', help='Coarsest spacing of the '
-                           'adaptive phases, m, >= --dx (default '
-                           '%(default)s).')
+        self.add_spacing_options(group, LEVEL_SPACING, 0.005, 0.02,
+                                 'interface, cylinder')
         group.add_argument('--body-density', type=float, default=500.0,
                            dest='body_density', help='Cylinder density, '
                            'kg/m^3, > 0 (default %(default)s).')
@@ -81,25 +76,9 @@ class CylinderWaterEntry(TwoPhaseApplication):
                            help='Entry speed, m/s, >= 0 (default '
                            '%(default)s).')
 
-        group.add_argument('--level', type=int, default=None, dest='level',
-                           help='Set --dx to resolution level N (0, 1, 2, 3, 4: 16/8/4/2/1 mm).')
-        group.add_argument('--coarsest-level', type=int, default=None,
-                           dest='coarsest_level', help='Set --dx-max to '
-                           'level N.')
-
     def consume_scene_options(self):
         o = self.options
-        for name, dest in (('level', 'dx'), ('coarsest-level', 'dx_max')):
-            lev = getattr(o, name.replace('-', '_'))
-            if lev is None:
-                continue
-            if lev not in LEVEL_SPACING:
-                raise ValueError('%s must be one of %s, got %r' % (
-                    name, ', '.join(map(str, sorted(LEVEL_SPACING))), lev))
-            setattr(o, dest, LEVEL_SPACING[lev])
-        if o.level is not None and o.coarsest_level is None and \
-                o.dx_max < o.dx:
-            o.dx_max = o.dx
+        self.consume_spacing_options(LEVEL_SPACING)
         if not 0 < o.dx <= DIAMETER / 10:
             raise ValueError('dx (finest spacing) must be in (0, %g] m (D/10)'
                              ', got %r' % (DIAMETER / 10, o.dx))
@@ -124,10 +103,6 @@ class CylinderWaterEntry(TwoPhaseApplication):
             viscosity=o.viscosity, repulsion=o.repulsion,
             shepard_every=o.shepard_every, h_update=o.h_update,
             solids={'wall': 'fixed', 'cylinder': motion}, adaptive=adaptive)
-
-    def initial_dt(self):
-        return 0.05 * 1.5 * self.dx / max(self.scheme.c_eff(ph) for ph in
-                                          self.effects.phases)
 
     def default_pfreq(self):
         return 500

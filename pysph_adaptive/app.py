@@ -343,8 +343,47 @@ class TwoPhaseApplication(Application):
                                      output_at_times=times)
 
     def initial_dt(self):
-        """A safe first time step; adaptive stepping takes over after it."""
-        return 1e-9
+        """A safe first time step, 1/20 of the acoustic limit at the finest
+        spacing ``self.dx``; adaptive stepping takes over after it."""
+        dx = getattr(self, 'dx', None)
+        if dx is None:
+            return 1e-9
+        return 0.05 * 1.5 * dx / max(self.scheme.c_eff(ph) for ph in
+                                     self.effects.phases)
+
+    # -- spacing options of the tank scenes --------------------------------
+    def add_spacing_options(self, group, levels, dx, dx_max, what):
+        """``--dx``, ``--dx-max`` and ``--level`` / ``--coarsest-level``
+        (which set them from ``levels``, a dict level -> spacing in m)."""
+        group.add_argument('--dx', type=float, default=dx, dest='dx',
+                           help='Finest particle spacing (%s), m (default '
+                           '%%(default)s).' % what)
+        group.add_argument('--dx-max', type=float, default=dx_max,
+                           dest='dx_max', help='Coarsest spacing of the '
+                           'adaptive phases, m, >= --dx (default '
+                           '%(default)s).')
+        group.add_argument('--level', type=int, default=None, dest='level',
+                           help='Set --dx to resolution level N (%s).' %
+                           ', '.join('%d: %g mm' % (k, v * 1e3)
+                                     for k, v in sorted(levels.items())))
+        group.add_argument('--coarsest-level', type=int, default=None,
+                           dest='coarsest_level', help='Set --dx-max to '
+                           'level N.')
+
+    def consume_spacing_options(self, levels):
+        """Apply ``--level`` / ``--coarsest-level`` (ValueError if unknown)."""
+        o = self.options
+        for name, dest in (('level', 'dx'), ('coarsest-level', 'dx_max')):
+            lev = getattr(o, name.replace('-', '_'))
+            if lev is None:
+                continue
+            if lev not in levels:
+                raise ValueError('%s must be one of %s, got %r' % (
+                    name, ', '.join(map(str, sorted(levels))), lev))
+            setattr(o, dest, levels[lev])
+        if o.level is not None and o.coarsest_level is None and \
+                o.dx_max < o.dx:
+            o.dx_max = o.dx
 
     def default_pfreq(self):
         return 1000000

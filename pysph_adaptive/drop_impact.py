@@ -141,10 +141,6 @@ class DropImpact(TwoPhaseApplication):
             shepard_every=self.options.shepard_every,
             h_update=self.options.h_update, solids={'wall': 'fixed'})
 
-    def initial_dt(self):
-        return 0.05 * 1.5 * self.dx / max(self.scheme.c_eff(ph) for ph in
-                                          self.effects.phases)
-
     def default_pfreq(self):
         return 200
 
