@@ -9,6 +9,8 @@ timed), on a closed tank of n x n fluid particles:
 
 * ``wcsph``: PySPH's stock ``WCSPHScheme`` (Tait EOS, cubic spline, h = 1.3 dx,
   dynamic boundary walls), one phase;
+* ``wcsph_h1.5``: the same with this scheme's h = 1.5 dx (Eq. 10 of Yang &
+  Kong), which splits the gap into neighbours per particle and work per pair;
 * ``yk_two_phase``: this scheme, liquid under gas (same particle count),
   Eq. (9) h update, repulsion, both viscosities, Shepard every 20 steps;
 * ``yk_liquid_only``: this scheme, liquid only (same particle count);
@@ -37,9 +39,10 @@ def run_case(case, n, steps, openmp, outdir):
             '--disable-output']
     if openmp:
         argv.append('--openmp')
-    if case == 'wcsph':
+    if case in ('wcsph', 'wcsph_h1.5'):
         app = StockTank(fname='wcsph')
-        argv += ['--n', str(n)]
+        argv += ['--n', str(n), '--hdx', '1.5' if case == 'wcsph_h1.5'
+                 else '1.3']
     elif case in ('yk_two_phase', 'yk_liquid_only'):
         from pysph_adaptive.testing import BoxScene
         app = BoxScene(fname=case)
@@ -75,11 +78,13 @@ def _stock_tank_class():
     class StockTank(Application):
         def add_user_options(self, group):
             group.add_argument('--n', type=int, default=40, dest='n')
+            group.add_argument('--hdx', type=float, default=1.3, dest='hdx')
 
         def create_scheme(self):
             dx = 2e-3
+            hdx = self.options.hdx
             return WCSPHScheme(['fluid'], ['wall'], dim=2, rho0=1000.0,
-                               c0=20.0, h0=1.3 * dx, hdx=1.3, gy=-9.81,
+                               c0=20.0, h0=hdx * dx, hdx=hdx, gy=-9.81,
                                alpha=0.01, beta=0.0)
 
         def configure_scheme(self):
@@ -92,7 +97,8 @@ def _stock_tank_class():
             xs = (np.arange(n) + 0.5) * dx
             x, y = [a.ravel() for a in np.meshgrid(xs, xs)]
             fluid = get_particle_array_wcsph(name='fluid', x=x, y=y,
-                                             m=1000 * dx * dx, h=1.3 * dx,
+                                             m=1000 * dx * dx,
+                                             h=self.options.hdx * dx,
                                              rho=1000.0)
             nl = 4
             xw = (np.arange(-nl, n + nl) + 0.5) * dx
@@ -101,7 +107,8 @@ def _stock_tank_class():
             out = (xw < 0) | (xw > L) | (yw < 0) | (yw > L)
             wall = get_particle_array_wcsph(name='wall', x=xw[out],
                                             y=yw[out], m=1000 * dx * dx,
-                                            h=1.3 * dx, rho=1000.0)
+                                            h=self.options.hdx * dx,
+                                            rho=1000.0)
             self.scheme.setup_properties([fluid, wall])
             return [fluid, wall]
 
@@ -126,7 +133,7 @@ def main():
                        tempfile.mkdtemp())
         print('RESULT ' + json.dumps(res))
         return
-    cases = ['wcsph', 'yk_two_phase', 'yk_liquid_only', 'wet_film_gas',
+    cases = ['wcsph', 'wcsph_h1.5', 'yk_two_phase', 'yk_liquid_only', 'wet_film_gas',
              'wet_film_no_gas']
     cmd = [sys.executable, os.path.abspath(__file__), '--n', str(args.n),
            '--steps', str(args.steps)] + (['--openmp'] if args.openmp else [])

@@ -39,6 +39,24 @@ class StateEquation(Equation):
         d_p[d_idx] = c * c * (d_rho[d_idx] - d_rho_ref[0]) + d_p_ref[0]  # Eq. (16)
 
 
+class VolumeSpacing(Equation):
+    r"""**Volume spacing** :math:`V_i^{1/d}` of the cut-off :math:`r_c` of
+    Eq. (15) of Yang & Kong.
+
+    .. math:: \Delta s_{V,i} = (m_i / \rho_i)^{1/d}
+
+    stored in ``dsv``.  Per particle, so that the pair term
+    :class:`CloseParticleRepulsion` needs no powers.
+    """
+
+    def __init__(self, dest, sources, dim=2):
+        self.inv_dim = 1.0 / dim
+        super(VolumeSpacing, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_m, d_rho, d_dsv):
+        d_dsv[d_idx] = pow(d_m[d_idx] / d_rho[d_idx], self.inv_dim)  # Eq. (15), V^(1/d)
+
+
 class ContinuityEquation(Equation):
     r"""**Continuity, same phase** -- Eq. (11) of Yang & Kong.
 
@@ -444,7 +462,9 @@ class CloseParticleRepulsion(Equation):
         \frac{p_i + p_j + p_r}{\rho_i\rho_j} \nabla_i \bar W_{ij},
         \qquad r_{ij} < r_c = \varepsilon \frac{V_i^{1/d} + V_j^{1/d}}{2}
 
-    :math:`V = m/\rho`.  Eq. (15) prints the term with a plus sign; since
+    :math:`V = m/\rho`; :math:`V^{1/d}` is the ``dsv`` of
+    :class:`VolumeSpacing`, computed once per particle per evaluation (the
+    per-pair powers took 40 % of a step).  Eq. (15) prints the term with a plus sign; since
     :math:`\nabla_i \bar W_{ij}` points from *i* towards *j*, a plus would
     pull close pairs together, so the sign here makes the force repulsive as
     the text describes.  Defaults (see the scheme): :math:`\chi = 0.05`
@@ -459,14 +479,11 @@ class CloseParticleRepulsion(Equation):
         self.zeta = zeta
         self.eps = eps
         self.p_ref = p_ref
-        self.inv_dim = 1.0 / dim
         super(CloseParticleRepulsion, self).__init__(dest, sources)
 
-    def loop(self, d_idx, s_idx, d_m, s_m, d_rho, s_rho, d_p, s_p, d_au, d_av,
-             d_aw, RIJ, DWI, DWJ):
-        vi = d_m[d_idx] / d_rho[d_idx]
-        vj = s_m[s_idx] / s_rho[s_idx]
-        rc = self.eps * 0.5 * (pow(vi, self.inv_dim) + pow(vj, self.inv_dim))
+    def loop(self, d_idx, s_idx, s_m, d_rho, s_rho, d_p, s_p, d_dsv, s_dsv,
+             d_au, d_av, d_aw, RIJ, DWI, DWJ):
+        rc = self.eps * 0.5 * (d_dsv[d_idx] + s_dsv[s_idx])  # Eq. (15), r_c
         if RIJ < rc and RIJ > 1e-12:
             fac = (-0.5 * self.chi * pow(rc / RIJ, self.zeta) * s_m[s_idx]
                    * (d_p[d_idx] + s_p[s_idx] + self.p_ref)
@@ -495,11 +512,31 @@ class Gravity(Equation):
 
 
 class NeighbourCount(Equation):
-    r"""**Neighbour number** :math:`N_i` and the neighbours' mean
-    :math:`h` for Eqs. (8)-(9).
+    r"""**Neighbour number** :math:`N_i` (Eq. 10) and the neighbours' mean
+    :math:`h` for Eqs. (8)-(9) of Yang & Kong: the raw count, as the paper
+    states.
 
-    ``smooth=True``: the kernel estimate of the number of particles in the
-    support,
+    .. math:: N_i = \#\{j : r_{ij} < 2h_i\}, \qquad
+              \langle h \rangle_i = \frac{1}{N_i}\sum_{r_{ij} < 2h_i} h_j
+
+    ``hsum`` holds :math:`N_i \langle h \rangle_i`.  Counts every particle
+    of any phase or solid, itself included.  :class:`SmoothNeighbourCount`
+    is the kernel-weighted alternative (and says when each is better).
+    """
+
+    def initialize(self, d_idx, d_nnbr, d_hsum):
+        d_nnbr[d_idx] = 0.0
+        d_hsum[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_h, s_h, d_nnbr, d_hsum, RIJ):
+        if RIJ < 2.0 * d_h[d_idx]:
+            d_nnbr[d_idx] += 1.0  # Eq. (10)
+            d_hsum[d_idx] += s_h[s_idx]
+
+
+class SmoothNeighbourCount(Equation):
+    r"""**Kernel estimate of the neighbour number** :math:`N_i` for
+    Eqs. (8)-(9) of Yang & Kong.
 
     .. math:: N_i = A_d (2h_i)^d \sum_j W(r_{ij}, h_i), \qquad
               \langle h \rangle_i = \frac{\sum_j W(r_{ij}, h_i)\, h_j}
@@ -508,22 +545,21 @@ class NeighbourCount(Equation):
     with :math:`A_d (2h)^d` the length, area or volume of the support
     (:math:`A_2 = \pi`).  On a uniform lattice it equals the raw count of
     Eq. (10) (28 for :math:`h = 1.5\Delta s` in 2D) but varies smoothly as
-    particles move.  ``smooth=False`` (default): the raw count of particles
-    with :math:`r_{ij} < 2h_i`, as the paper states.
+    particles move.
 
-    Measured trade-off (400-particle periodic box, half liquid, half gas,
-    ``c_l = 100``, ``c_g = 300`` m/s, ``p_r = 1e4`` Pa): on a lattice at rest
-    the raw count jumps between 25 and 29 (neighbours sit exactly at
+    Measured trade-off against the raw count of :class:`NeighbourCount`
+    (400-particle periodic box, half liquid, half gas, ``c_l = 100``,
+    ``c_g = 300`` m/s, ``p_r = 1e4`` Pa): on a lattice at rest the raw count
+    jumps between 25 and 29 (neighbours sit exactly at
     :math:`r = 3\Delta s`), h jumps by 4 % and the interface goes unstable
     (gas speed 106 m/s after 2500 steps); the smooth estimate keeps it at
     rest (1e-12 m/s).  But in a box shaken at 0.3 m/s (``c_g = 60``,
     ``p_r = 200``) the smooth estimate follows the compression and the gas
     reaches 1.7e3 m/s in 200 steps against 16 m/s with the raw count.
-    Counts every particle of any phase or solid, itself included.
+    It costs one kernel value per pair more than the raw count.
     """
 
-    def __init__(self, dest, sources, smooth=False, dim=2):
-        self.smooth = 1 if smooth else 0
+    def __init__(self, dest, sources, dim=2):
         self.dim = dim
         if dim == 1:
             self.support = 2.0
@@ -531,27 +567,21 @@ class NeighbourCount(Equation):
             self.support = pi
         else:
             self.support = 4.0 * pi / 3.0
-        super(NeighbourCount, self).__init__(dest, sources)
+        super(SmoothNeighbourCount, self).__init__(dest, sources)
 
     def initialize(self, d_idx, d_nnbr, d_hsum):
         d_nnbr[d_idx] = 0.0
         d_hsum[d_idx] = 0.0
 
-    def loop(self, d_idx, s_idx, d_h, s_h, d_nnbr, d_hsum, RIJ, WI):
-        if self.smooth == 1:
-            d_nnbr[d_idx] += WI
-            d_hsum[d_idx] += WI * s_h[s_idx]
-        elif RIJ < 2.0 * d_h[d_idx]:
-            d_nnbr[d_idx] += 1.0
-            d_hsum[d_idx] += s_h[s_idx]
+    def loop(self, d_idx, s_idx, s_h, d_nnbr, d_hsum, WI):
+        d_nnbr[d_idx] += WI
+        d_hsum[d_idx] += WI * s_h[s_idx]
 
     def post_loop(self, d_idx, d_h, d_nnbr, d_hsum):
-        wsum = 0.0
-        if self.smooth == 1:
-            wsum = d_nnbr[d_idx]
-            if wsum > 0.0:
-                d_nnbr[d_idx] = self.support * pow(2.0 * d_h[d_idx], self.dim) * wsum  # Eq. (10)
-                d_hsum[d_idx] = d_hsum[d_idx] / wsum * d_nnbr[d_idx]
+        wsum = d_nnbr[d_idx]
+        if wsum > 0.0:
+            d_nnbr[d_idx] = self.support * pow(2.0 * d_h[d_idx], self.dim) * wsum  # Eq. (10)
+            d_hsum[d_idx] = d_hsum[d_idx] / wsum * d_nnbr[d_idx]
 
 
 class SmoothingLengthHernquistKatz(Equation):

@@ -29,7 +29,7 @@ NEIGHBOUR_COUNTS = ('smooth', 'count')
 #: Per-particle properties of a fluid array (besides PySPH's defaults).
 FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
                'u0', 'v0', 'w0', 'rho0', 'mu', 'mumax', 'nnbr', 'hsum',
-               'h_new', 'dt_adapt', 'rhotmp', 'vwsum', 'ds_ref',
+               'h_new', 'dt_adapt', 'rhotmp', 'vwsum', 'ds_ref', 'dsv',
                'split_axis')
 #: Per-particle properties of a solid array.
 SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
@@ -146,7 +146,8 @@ class YangKongScheme(Scheme):
     neighbour_count : str
         ``'count'`` (default, the raw count as printed) or ``'smooth'``
         (kernel estimate of :math:`N_i`); see
-        :class:`~pysph_adaptive.equations.NeighbourCount`.
+        :class:`~pysph_adaptive.equations.NeighbourCount` and
+        :class:`~pysph_adaptive.equations.SmoothNeighbourCount`.
     band_every, adapt_every : int
         Steps between reference-spacing refreshes (paper: 200) and between
         split/merge passes (default 1) when a phase adapts.
@@ -288,6 +289,9 @@ class YangKongScheme(Scheme):
         g = fx.gravity or (0.0, 0.0, 0.0)
 
         eos = [eq.StateEquation(dest=f, sources=None) for f in fluids]
+        if fx.repulsion:
+            eos += [eq.VolumeSpacing(dest=f, sources=None, dim=self.dim)
+                    for f in fluids]
         groups = [Group(equations=eos, real=False, name='state_equation')]
 
         if solids:
@@ -340,9 +344,12 @@ class YangKongScheme(Scheme):
                 forces.append(eq.Gravity(dest=f, sources=None, gx=g[0],
                                          gy=g[1], gz=g[2]))
             if fx.h_update != 'constant':
-                forces.append(eq.NeighbourCount(
-                    dest=f, sources=fluids + solids, dim=self.dim,
-                    smooth=self.neighbour_count == 'smooth'))
+                if self.neighbour_count == 'smooth':
+                    forces.append(eq.SmoothNeighbourCount(
+                        dest=f, sources=fluids + solids, dim=self.dim))
+                else:
+                    forces.append(eq.NeighbourCount(dest=f,
+                                                    sources=fluids + solids))
                 cls = (eq.SmoothingLengthYangKong if fx.h_update == 'eq9'
                        else eq.SmoothingLengthHernquistKatz)
                 forces.append(cls(dest=f, sources=None, n_ref=self.n_ref,
