@@ -82,10 +82,13 @@ def _stock_tank_class():
 
         def create_scheme(self):
             dx = 2e-3
-            hdx = self.options.hdx
             return WCSPHScheme(['fluid'], ['wall'], dim=2, rho0=1000.0,
-                               c0=20.0, h0=hdx * dx, hdx=hdx, gy=-9.81,
+                               c0=20.0, h0=1.3 * dx, hdx=1.3, gy=-9.81,
                                alpha=0.01, beta=0.0)
+
+        def consume_user_options(self):
+            self.hdx = self.options.hdx
+            self.scheme.configure(h0=self.hdx * 2e-3, hdx=self.hdx)
 
         def configure_scheme(self):
             self.scheme.configure_solver(tf=10.0, dt=1e-5,
@@ -98,7 +101,7 @@ def _stock_tank_class():
             x, y = [a.ravel() for a in np.meshgrid(xs, xs)]
             fluid = get_particle_array_wcsph(name='fluid', x=x, y=y,
                                              m=1000 * dx * dx,
-                                             h=self.options.hdx * dx,
+                                             h=self.hdx * dx,
                                              rho=1000.0)
             nl = 4
             xw = (np.arange(-nl, n + nl) + 0.5) * dx
@@ -107,7 +110,7 @@ def _stock_tank_class():
             out = (xw < 0) | (xw > L) | (yw < 0) | (yw > L)
             wall = get_particle_array_wcsph(name='wall', x=xw[out],
                                             y=yw[out], m=1000 * dx * dx,
-                                            h=self.options.hdx * dx,
+                                            h=self.hdx * dx,
                                             rho=1000.0)
             self.scheme.setup_properties([fluid, wall])
             return [fluid, wall]

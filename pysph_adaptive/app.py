@@ -113,6 +113,17 @@ class TwoPhaseApplication(Application):
                            'or gauge (p - p_r; a uniform pressure then '
                            'exerts no force on disordered particles) '
                            '(default %(default)s).')
+        group.add_argument('--shift-coeff', type=float,
+                           default=d.get('shift_coeff', 0.0),
+                           dest='shift_coeff', help='Particle shifting '
+                           'strength A (not in the paper; Lind 2012): dr = '
+                           '-A h c dt grad C with the phase sound speed c; '
+                           '>= 0, 0 = off (default %(default)s).')
+        group.add_argument('--shift-phases', default=d.get('shift_phases',
+                                                           'gas'),
+                           dest='shift_phases', help='Comma-separated phases '
+                           'that are shifted when --shift-coeff > 0 '
+                           '(default %(default)s).')
         group.add_argument('--cfl-acoustic', type=float, default=0.25,
                            dest='cfl_acoustic', help='Safety factor of the '
                            'acoustic time-step limit, (0, 1].')
@@ -208,12 +219,25 @@ class TwoPhaseApplication(Application):
                 band_every=o.band_every, adapt_every=o.adapt_every,
                 interface_eps=o.interface_eps,
                 neighbour_count=o.neighbour_count,
-                momentum_pressure=o.momentum_pressure)
+                momentum_pressure=o.momentum_pressure,
+                shift_coeff=o.shift_coeff,
+                shift_phases=self._shift_phases(o.shift_phases))
         except ValueError as exc:
             self._fail(str(exc))
         self._restart_data = None
         if o.restart_file is not None:
             self._restart_data = self._read_restart(o.restart_file)
+
+    def _shift_phases(self, text):
+        if not self.options.shift_coeff > 0:
+            return ()
+        names = tuple(n.strip() for n in text.split(',') if n.strip())
+        for n in names:
+            if n not in self.effects.phases:
+                raise ValueError('shift-phases: %r is not a phase of this '
+                                 'scene (%s)' % (n, ', '.join(
+                                     self.effects.phases)))
+        return names
 
     def consume_scene_options(self):
         """Read and validate scene-specific options (raise ValueError)."""

@@ -626,6 +626,87 @@ class SmoothingLengthYangKong(Equation):
         d_h_new[d_idx] = 0.5 * (hk + d_hsum[d_idx] / n)  # Eq. (9)
 
 
+class ShiftConcentrationGradient(Equation):
+    r"""**Gradient of the particle concentration** for particle shifting
+    (not in Yang & Kong; Lind et al. 2012, Sun et al. 2017).
+
+    .. math:: \nabla C_i = \sum_j V_j \nabla_i \bar W_{ij},
+              \qquad V_j = m_j/\rho_j
+
+    summed over every fluid neighbour, of either phase, so that a filled
+    region -- liquid and gas together -- has :math:`\nabla C = 0` and the
+    shift moves particles only towards gaps and away from clusters.
+    Accumulates into ``shx, shy, shz``.
+    """
+
+    def initialize(self, d_idx, d_shx, d_shy, d_shz):
+        d_shx[d_idx] = 0.0
+        d_shy[d_idx] = 0.0
+        d_shz[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, s_m, s_rho, d_shx, d_shy, d_shz, DWI, DWJ):
+        vj = 0.5 * s_m[s_idx] / s_rho[s_idx]
+        d_shx[d_idx] += vj * (DWI[0] + DWJ[0])
+        d_shy[d_idx] += vj * (DWI[1] + DWJ[1])
+        d_shz[d_idx] += vj * (DWI[2] + DWJ[2])
+
+
+class ShiftConcentrationGradientSolid(Equation):
+    r"""**Concentration gradient, solid neighbours**: the term of
+    :class:`ShiftConcentrationGradient` with the solid particle's volume
+    :math:`V_w`, so that walls count as filled space.
+
+    .. math:: \nabla C_i \mathrel{+}= \sum_w V_w \nabla_i \bar W_{iw}
+    """
+
+    def loop(self, d_idx, s_idx, s_V, d_shx, d_shy, d_shz, DWI, DWJ):
+        vw = 0.5 * s_V[s_idx]
+        d_shx[d_idx] += vw * (DWI[0] + DWJ[0])
+        d_shy[d_idx] += vw * (DWI[1] + DWJ[1])
+        d_shz[d_idx] += vw * (DWI[2] + DWJ[2])
+
+
+class ParticleShift(Equation):
+    r"""**Particle shifting** (not in Yang & Kong; the Fickian shift of Lind
+    et al. 2012 with an acoustic diffusion coefficient).
+
+    .. math:: \delta\mathbf{r}_i = -A\, h_i\, c_i\, \Delta t\,
+              \nabla C_i, \qquad |\delta\mathbf{r}_i| \le f_{max} h_i
+
+    with the phase's effective sound speed :math:`c_i` (``c_eff``) and
+    :math:`A` = ``coeff``.  With the acoustic time step
+    :math:`\Delta t = C h/c` this is :math:`A C h^2 \nabla C` per step, the
+    :math:`D \approx 0.1\text{--}0.5\, h^2` of Lind et al., and it stays
+    proportional to :math:`\Delta t` so that halving the step halves the
+    shift per step.  The shift keeps a phase's particles evenly spaced
+    without a background pressure doing it through the momentum equation.
+    It changes positions only: masses and velocities are untouched, so mass
+    and momentum stay exact.  Reads the gradient left in ``shx, shy, shz``
+    by :class:`ShiftConcentrationGradient` and overwrites it with
+    :math:`\delta\mathbf{r}_i`, which the integrator step adds to the
+    corrected position.
+    """
+
+    def __init__(self, dest, sources, coeff=1.0, max_fraction=0.05):
+        self.coeff = coeff
+        self.max_fraction = max_fraction
+        super(ParticleShift, self).__init__(dest, sources)
+
+    def post_loop(self, d_idx, d_h, d_c_eff, d_shx, d_shy, d_shz, dt):
+        fac = -self.coeff * d_h[d_idx] * d_c_eff[0] * dt
+        sx = fac * d_shx[d_idx]
+        sy = fac * d_shy[d_idx]
+        sz = fac * d_shz[d_idx]
+        smag = sqrt(sx * sx + sy * sy + sz * sz)
+        smax = self.max_fraction * d_h[d_idx]
+        scale = 1.0
+        if smag > smax:
+            scale = smax / smag
+        d_shx[d_idx] = scale * sx
+        d_shy[d_idx] = scale * sy
+        d_shz[d_idx] = scale * sz
+
+
 class TimeStepLimit(Equation):
     r"""**Per-particle stable time step**, written to ``dt_adapt``.
 

@@ -151,3 +151,39 @@ class RigidTranslationStep(IntegratorStep):
         d_x[d_idx] = d_x0[d_idx] + dtb2 * (d_u0[d_idx] + d_u[d_idx])
         d_y[d_idx] = d_y0[d_idx] + dtb2 * (d_v0[d_idx] + d_v[d_idx])
         d_z[d_idx] = d_z0[d_idx] + dtb2 * (d_w0[d_idx] + d_w[d_idx])
+
+
+class ShiftedFluidStep(FluidStep):
+    """:class:`FluidStep` whose corrected position also takes the particle
+    shift ``shx, shy, shz`` of :class:`~pysph_adaptive.equations.ParticleShift`
+    computed during the step's evaluation."""
+
+    def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av, d_aw, d_arho,
+               d_shx, d_shy, d_shz, dt):
+        dtb2 = 0.5 * dt
+        d_u[d_idx] = d_u0[d_idx] + dt * d_au[d_idx]
+        d_v[d_idx] = d_v0[d_idx] + dt * d_av[d_idx]
+        d_w[d_idx] = d_w0[d_idx] + dt * d_aw[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * (d_u0[d_idx] + d_u[d_idx]) + d_shx[d_idx]
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * (d_v0[d_idx] + d_v[d_idx]) + d_shy[d_idx]
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * (d_w0[d_idx] + d_w[d_idx]) + d_shz[d_idx]
+        d_rho[d_idx] = d_rho0[d_idx] + dt * d_arho[d_idx]
+
+
+class ShiftedFluidVariableHStep(FluidStep):
+    """:class:`FluidVariableHStep` with the particle shift of
+    :class:`ShiftedFluidStep`."""
+
+    def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
+               d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av, d_aw, d_arho,
+               d_shx, d_shy, d_shz, d_h, d_h_new, dt):
+        dtb2 = 0.5 * dt
+        d_u[d_idx] = d_u0[d_idx] + dt * d_au[d_idx]
+        d_v[d_idx] = d_v0[d_idx] + dt * d_av[d_idx]
+        d_w[d_idx] = d_w0[d_idx] + dt * d_aw[d_idx]
+        d_x[d_idx] = d_x0[d_idx] + dtb2 * (d_u0[d_idx] + d_u[d_idx]) + d_shx[d_idx]
+        d_y[d_idx] = d_y0[d_idx] + dtb2 * (d_v0[d_idx] + d_v[d_idx]) + d_shy[d_idx]
+        d_z[d_idx] = d_z0[d_idx] + dtb2 * (d_w0[d_idx] + d_w[d_idx]) + d_shz[d_idx]
+        d_rho[d_idx] = d_rho0[d_idx] + dt * d_arho[d_idx]
+        d_h[d_idx] = d_h_new[d_idx]

@@ -30,6 +30,7 @@ NEIGHBOUR_COUNTS = ('smooth', 'count')
 FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
                'u0', 'v0', 'w0', 'rho0', 'mu', 'mumax', 'nnbr', 'hsum',
                'h_new', 'dt_adapt', 'rhotmp', 'vwsum', 'ds_ref', 'dsv',
+               'shx', 'shy', 'shz',
                'split_axis')
 #: Per-particle properties of a solid array.
 SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
@@ -160,7 +161,8 @@ class YangKongScheme(Scheme):
                  zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
                  cfl_visc=0.125, continuity_across='lighter',
                  band_every=200, adapt_every=1, interface_eps=0.0,
-                 neighbour_count='count', momentum_pressure='absolute'):
+                 neighbour_count='count', momentum_pressure='absolute',
+                 shift_coeff=0.0, shift_phases=()):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
@@ -180,6 +182,8 @@ class YangKongScheme(Scheme):
         self.interface_eps = interface_eps
         self.neighbour_count = neighbour_count
         self.momentum_pressure = momentum_pressure
+        self.shift_coeff = shift_coeff
+        self.shift_phases = tuple(shift_phases)
         self.validate()
         super(YangKongScheme, self).__init__(
             fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
@@ -221,6 +225,11 @@ class YangKongScheme(Scheme):
         _check(self.momentum_pressure in MOMENTUM_PRESSURES,
                "momentum_pressure must be one of %s, got %r"
                % (', '.join(MOMENTUM_PRESSURES), self.momentum_pressure))
+        _check(self.shift_coeff >= 0, "shift_coeff (particle shifting A) must "
+               "be >= 0 (0 = off), got %r" % (self.shift_coeff,))
+        for ph in self.shift_phases:
+            _check(ph in self.effects.phases, "shift_phases: %r is not a "
+                   "phase of this scene %s" % (ph, self.effects.phases))
         for name in ('band_every', 'adapt_every'):
             val = getattr(self, name)
             _check(int(val) == val and val >= 1, "%s must be an integer >= 1"
@@ -281,6 +290,10 @@ class YangKongScheme(Scheme):
                                  "phase %s nor a declared solid %s"
                                  % (pa.name, self.effects.phases,
                                     self.effects.solid_names))
+
+    def shifted_phases(self):
+        """Phases whose particles are shifted (none if ``shift_coeff`` is 0)."""
+        return self.shift_phases if self.shift_coeff > 0 else ()
 
     def get_equations(self):
         fx = self.effects
@@ -354,6 +367,14 @@ class YangKongScheme(Scheme):
                        else eq.SmoothingLengthHernquistKatz)
                 forces.append(cls(dest=f, sources=None, n_ref=self.n_ref,
                                   dim=self.dim))
+            if f in self.shifted_phases():
+                forces.append(eq.ShiftConcentrationGradient(dest=f,
+                                                            sources=fluids))
+                if solids:
+                    forces.append(eq.ShiftConcentrationGradientSolid(
+                        dest=f, sources=solids))
+                forces.append(eq.ParticleShift(
+                    dest=f, sources=None, coeff=self.shift_coeff))
             forces.append(eq.TimeStepLimit(
                 dest=f, sources=None, c_acoustic=self.cfl,
                 c_force=self.cfl_force, c_visc=self.cfl_visc))
@@ -376,9 +397,15 @@ class YangKongScheme(Scheme):
                                  RigidTranslationStep)
         if kernel is None:
             kernel = YangKongKernel(dim=self.dim)
-        step_cls = (FluidStep if self.effects.h_update == 'constant'
-                    else FluidVariableHStep)
-        steppers = {f: step_cls() for f in self.effects.phases}
+        from .integrator import ShiftedFluidStep, ShiftedFluidVariableHStep
+        const_h = self.effects.h_update == 'constant'
+        steppers = {}
+        for f in self.effects.phases:
+            if f in self.shifted_phases():
+                cls = ShiftedFluidStep if const_h else ShiftedFluidVariableHStep
+            else:
+                cls = FluidStep if const_h else FluidVariableHStep
+            steppers[f] = cls()
         for name, motion in self.effects.solids.items():
             if motion == 'prescribed':
                 steppers[name] = PrescribedMotionStep()

@@ -1,5 +1,6 @@
 """Compiled runs at tiny sizes: hydrostatics, conservation, the wet-film scene."""
 import numpy as np
+import pytest
 from pysph.solver.utils import get_files, load
 
 from pysph_adaptive.testing import BoxScene
@@ -52,15 +53,19 @@ def test_two_layer_hydrostatic_tank(run, tmp_path):
     assert app.solver.count == 800
 
 
-def test_total_momentum_conserved_periodic(run, tmp_path):
+@pytest.mark.parametrize('shift', [[], ['--shift-coeff', 1.0,
+                                         '--shift-phases', 'gas,liquid']],
+                         ids=['no-shift', 'shift'])
+def test_total_momentum_conserved_periodic(run, tmp_path, shift):
     """Antisymmetric pair forces: with gravity off and periodic boundaries
     the total momentum of both phases together stays at its initial value to
     round-off (relative to sum m|u|), through pressure, both viscosities,
-    repulsion, variable h and Shepard re-initialisation."""
+    repulsion, variable h and Shepard re-initialisation -- and with particle
+    shifting, which moves positions only."""
     app = run(BoxScene(fname='mom'), tmp_path, '--periodic', '--shake', '0.05',
               '--c-liquid', '20', '--c-gas', '60', '--p-ref', '200',
               '--nx', '12', '--ny', '12', '--max-steps', 200, '--pfreq', 40,
-              '--shepard-every', 20)
+              '--shepard-every', 20, *shift)
     files = get_files(str(tmp_path), 'mom')
     ref = None
     for f in files:
@@ -111,3 +116,29 @@ def test_openmp_run_matches_serial(run, tmp_path):
         ib = np.argsort(b[name].uid)
         assert np.abs(a[name].x[ia] - b[name].x[ib]).max() < 1e-9 * 2e-3
         assert np.abs(a[name].v[ia] - b[name].v[ib]).max() < 1e-9
+
+
+def test_particle_shifting_keeps_a_shaken_box_ordered(run, tmp_path):
+    """Periodic box, half liquid half gas, random velocities of 0.3 m/s,
+    300 steps, the same seed with and without shifting (A = 1, both
+    phases).  Measured: the closest pair is at 0.57 ds without and 0.78 ds
+    with shifting, the fastest particle 15 m/s without and 4.2 m/s with."""
+    from scipy.spatial import cKDTree
+    result = {}
+    for name, extra in (('plain', []),
+                        ('shift', ['--shift-coeff', 1.0,
+                                   '--shift-phases', 'gas,liquid'])):
+        out = tmp_path / name
+        run(BoxScene(fname=name), out, '--periodic', '--shake', 0.3,
+            '--c-liquid', 20, '--c-gas', 60, '--p-ref', 200, '--nx', 16,
+            '--ny', 16, '--max-steps', 300, '--pfreq', 300, '--no-monitor',
+            *extra)
+        arrays = load(get_files(str(out), name)[-1])['arrays']
+        fluids = [arrays[ph] for ph in ('liquid', 'gas')]
+        L = 16 * 2e-3
+        pts = np.concatenate([np.c_[pa.x, pa.y] for pa in fluids]) % L
+        dist, _ = cKDTree(pts, boxsize=L).query(pts, k=2)
+        result[name] = (dist[:, 1].min() / 2e-3,
+                        max(np.hypot(pa.u, pa.v).max() for pa in fluids))
+    assert result['shift'][0] > result['plain'][0] + 0.1, result
+    assert result['shift'][1] < 0.5 * result['plain'][1], result

@@ -91,6 +91,8 @@ def test_unknown_effect_name_raises():
     (dict(continuity_across='both'), 'continuity_across'),
     (dict(interface_eps=-0.1), 'interface_eps'),
     (dict(neighbour_count='exact'), 'neighbour_count'),
+    (dict(shift_coeff=-1.0), 'shift_coeff'),
+    (dict(shift_phases=('oil',)), 'shift_phases'),
     (dict(band_every=0), 'band_every'),
     (dict(adapt_every=1.5), 'adapt_every'),
 ])
@@ -141,3 +143,50 @@ def test_adaptive_scene_gets_the_adaptivity_tool_only_when_declared():
     assert fx.adaptive['gas'] is spec
     with pytest.raises(ValueError, match='both phases'):
         SceneEffects(phases=('gas',), adaptive={'gas': spec})
+
+
+def test_particle_shifting_only_where_declared():
+    from pysph_adaptive.integrator import (FluidVariableHStep,
+                                           ShiftedFluidVariableHStep)
+    shift = (eq.ShiftConcentrationGradient, eq.ParticleShift)
+    # off by default: no shifting equation, plain steps
+    off = make_scheme(solids={'wall': 'fixed'})
+    assert not any(isinstance(e, shift) for e in all_equations(off))
+    # a coefficient with no phases, or phases with coefficient 0, is off
+    fx = SceneEffects(solids={'wall': 'fixed'})
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    for kw in (dict(shift_coeff=1.0), dict(shift_phases=('gas',))):
+        s = YangKongScheme(effects=fx, phase_props=props, dim=2, **kw)
+        assert not any(isinstance(e, shift) for e in all_equations(s))
+    # gas only: the gas gets the gradient (all fluids and the wall as
+    # sources) and the shift; the liquid gets nothing
+    gas = YangKongScheme(effects=fx, phase_props=props, dim=2,
+                         shift_coeff=1.0, shift_phases=('gas',))
+    eqs = all_equations(gas)
+    grad = [e for e in eqs if isinstance(e, eq.ShiftConcentrationGradient)]
+    assert [e.dest for e in grad] == ['gas']
+    assert sorted(grad[0].sources) == ['gas', 'liquid']
+    assert [e.dest for e in eqs if isinstance(
+        e, eq.ShiftConcentrationGradientSolid)] == ['gas']
+    assert [e.dest for e in eqs if isinstance(e, eq.ParticleShift)] == ['gas']
+    gas.configure_solver()
+    steppers = gas.solver.integrator.steppers
+    assert type(steppers['gas']) is ShiftedFluidVariableHStep
+    assert type(steppers['liquid']) is FluidVariableHStep
+
+
+def test_repulsion_precomputes_volume_spacing_only_when_declared():
+    on = all_equations(make_scheme())
+    assert any(isinstance(e, eq.VolumeSpacing) for e in on)
+    off = all_equations(make_scheme(repulsion=False))
+    assert not any(isinstance(e, eq.VolumeSpacing) for e in off)
+
+
+def test_smooth_neighbour_count_is_its_own_equation():
+    fx = SceneEffects()
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    s = YangKongScheme(effects=fx, phase_props=props, dim=2,
+                       neighbour_count='smooth')
+    eqs = all_equations(s)
+    assert any(isinstance(e, eq.SmoothNeighbourCount) for e in eqs)
+    assert not any(isinstance(e, eq.NeighbourCount) for e in eqs)
