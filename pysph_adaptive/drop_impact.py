@@ -187,8 +187,10 @@ class DropImpact(TwoPhaseApplication):
         Height: how far the highest liquid particle outside the drop's
         footprint (|x - x_c| > D/2) lies above the film's initial top row
         (at H_f - dx/2).  Width: twice the largest |x - x_c| of liquid more
-        than one spacing above that row.  Before the impact the height is
-        about 0 and the width is the drop's diameter.
+        than one spacing above that row that has at least three such
+        particles within 2.5 dx, so that a film particle lifted far from the
+        drop is not taken for the crown.  Before the
+        impact the height is about 0 and the width is the drop's diameter.
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')
@@ -197,5 +199,14 @@ class DropImpact(TwoPhaseApplication):
         out = np.abs(x - xc) > 0.5 * self.diameter
         height = (y[out].max() - top_row) if out.any() else np.nan
         above = y > top_row + self.dx
-        width = 2 * np.abs(x[above] - xc).max() if above.any() else np.nan
+        if not above.any():
+            return height, np.nan
+        from scipy.spatial import cKDTree
+        pts = np.c_[x[above], y[above]]
+        near = cKDTree(pts).query_ball_point(pts, 2.5 * self.dx,
+                                             return_length=True)
+        crown = near > 3          # itself and at least three others
+        if not crown.any():
+            return height, np.nan
+        width = 2 * np.abs(pts[crown, 0] - xc).max()
         return height, width
