@@ -120,9 +120,9 @@ class TwoPhaseApplication(Application):
                            '-A h c dt grad C with the phase sound speed c; '
                            '>= 0, 0 = off (default %(default)s).')
         group.add_argument('--shift-phases', default=d.get('shift_phases',
-                                                           'gas'),
+                                                           'all'),
                            dest='shift_phases', help='Comma-separated phases '
-                           'that are shifted when --shift-coeff > 0 '
+                           'that are shifted when --shift-coeff > 0, or all '
                            '(default %(default)s).')
         group.add_argument('--cfl-acoustic', type=float, default=0.25,
                            dest='cfl_acoustic', help='Safety factor of the '
@@ -231,6 +231,8 @@ class TwoPhaseApplication(Application):
     def _shift_phases(self, text):
         if not self.options.shift_coeff > 0:
             return ()
+        if text.strip() == 'all':
+            return tuple(self.effects.phases)
         names = tuple(n.strip() for n in text.split(',') if n.strip())
         for n in names:
             if n not in self.effects.phases:

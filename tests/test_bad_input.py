@@ -23,6 +23,9 @@ from drop_impact_wet import DropImpactWet
     (['--output-at-times', '1.0'], r'output-at-times must lie in \(0, tf'),
     (['--max-speed', '0'], 'max-speed must be > 0'),
     (['--neighbour-count', 'exact'], 'invalid choice'),
+    (['--shift-coeff=-1'], r'shift_coeff .* must be >= 0'),
+    (['--shift-coeff', '1', '--shift-phases', 'oil'],
+     "shift-phases: 'oil' is not a phase of this scene"),
 ])
 def test_drop_impact_rejects_bad_input(tmp_path, capsys, args, match):
     app = DropImpactWet()
@@ -55,6 +58,7 @@ SCENE_CASES = [
     ('dam_break_gate', 'DamBreakGate', ['--cr-gas', '2'], r'cr-gas .* \[1, 1.2\]'),
     ('dam_break_gate', 'DamBreakGate', ['--tf=-0.1'], r'tf \(end time\) must be > 0'),
     ('dam_break_gate', 'DamBreakGate', ['--momentum-pressure', 'x'], 'invalid choice'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--shift-coeff=-0.5'], r'shift_coeff .* must be >= 0'),
 ]
 
 
