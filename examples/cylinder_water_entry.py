@@ -15,7 +15,11 @@ t = 0.013 s in the thin air layer next to the cylinder, so the quick
 default keeps the gas uniform at the finest spacing; with it, the jet that
 climbs the cylinder and reaches its top diverges at t = 0.027 s, so the
 quick default ends at 0.025 s (penetration about half a diameter).
-Uniform 10 mm (``--no-adaptive --dx 0.01``) runs to 0.05 s.
+Uniform 10 mm (``--no-adaptive --dx 0.01``) runs to 0.05 s.  Particle
+shifting, which the drop and dam scenes use, is off here: with it
+(``--shift-coeff 1``) the air squeezed next to the cylinder exceeds the
+monitor's density bound at t = 0.008 s (uniform gas) and 0.011 s
+(adaptive gas).
 
 Run::
 

@@ -1,4 +1,4 @@
-"""Dam break with a lifting gate (Yang & Kong Sec. 4.5); quick default: adaptive 4 -> 16 mm, t = 0.035 s (gate 35 mm up), about 4 min on 2 cores with --openmp.
+"""Dam break with a lifting gate (Yang & Kong Sec. 4.5); quick default: adaptive 4 -> 16 mm, t = 0.05 s (gate 50 mm up), about 4.5 min on 2 cores with --openmp.
 
 Water H1 = 0.15 m deep and B1 = 0.38 m wide is held by a gate; beyond it
 lies a shallow layer H2 = 0.018 m deep and B2 = 0.76 m wide.  The gate
@@ -18,9 +18,12 @@ Run::
 Known limits (measured at the quick size, docs/scenes.md): with the
 default continuity form of the other scenes (``--continuity-across
 lighter``) gas enters the 18 mm shallow layer and the run diverges at
-t = 2.7 ms; with ``volume`` (this scene's default) the flat surface of the
-shallow layer, far from the gate, goes unstable at t = 0.040 s, so the
-quick default ends at 0.035 s, while the surge is still forming.
+t = 2.7 ms.  With ``volume`` (this scene's default) but no particle
+shifting (``--shift-coeff 0``) the flat surface of the shallow layer, far
+from the gate, goes unstable at t = 0.040 s; with shifting (A = 1, the
+default) the run reaches 0.07 s cleanly (gas below 19 m/s, liquid density
+error 1.3 %).  The quick default ends at 0.05 s, while the surge is still
+forming.
 
 Choices the paper leaves open: c_l = 40 m/s (about 16 x 2 sqrt(g H1), so
 density errors stay near 1 %; the gas sets the time step, so a stiffer
@@ -50,9 +53,9 @@ class DamBreakGate(TwoPhaseApplication):
     title = 'Dam break with a lifting gate'
     length_unit = (1.0, 'm')
     time_unit = (1.0, 's')
-    defaults = dict(c_liquid=40.0, c_gas=100.0, p_ref=1.0e4, tf=0.035,
+    defaults = dict(c_liquid=40.0, c_gas=100.0, p_ref=1.0e4, tf=0.05,
                     adaptive=True, cr_gas=1.2, cr_liquid=1.2,
-                    continuity_across='volume')
+                    continuity_across='volume', shift_coeff=1.0)
     paper = dict(dx=0.001, dx_max=0.008, final_time=0.6)
     figure_times = (0.1, 0.2, 0.3, 0.4)
 

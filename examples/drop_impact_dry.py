@@ -1,4 +1,4 @@
-"""Drop impact on a dry surface (Yang & Kong Sec. 4.2); quick default: adaptive gas Level 1 -> 0, t = 0.15 ms, about 1.5 min on 2 cores with --openmp.
+"""Drop impact on a dry surface (Yang & Kong Sec. 4.2); quick default: adaptive gas Level 1 -> 0, t = 0.3 ms, about 3.5 min on 2 cores with --openmp.
 
 A water drop (D = 1 mm) falls from H_d = D/2 onto a dry solid wall at
 U0 = 5 m/s in air; domain 20D x 10D, periodic sides, mirror top.
@@ -25,7 +25,7 @@ class DropImpactDry(DropImpact):
     film = 0.0
     height = 10 * D
     title = 'Drop impact on a dry surface'
-    defaults = dict(DropImpact.defaults, tf=0.15e-3, cr_gas=1.1)
+    defaults = dict(DropImpact.defaults, tf=0.3e-3, cr_gas=1.1)
     paper = dict(level=3, coarsest_level=1, final_time=1.5e-3)
     figure_times = (0.5e-3, 1.0e-3, 1.5e-3)
 

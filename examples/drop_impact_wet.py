@@ -1,4 +1,4 @@
-"""Drop impact on a wet surface (Yang & Kong Sec. 4.1); quick default: adaptive gas Level 1 -> 0, t = 0.1 ms (just before contact), about 3 min on 2 cores with --openmp.
+"""Drop impact on a wet surface (Yang & Kong Sec. 4.1); quick default: adaptive gas Level 1 -> 0, t = 0.25 ms (crown forming), about 4 min on 2 cores with --openmp.
 
 A water drop (D = 1 mm) hits a film of depth D/4 at U0 = 5 m/s in air.
 Domain 20D x 10D, periodic left and right, mirror top, solid bottom.  The
@@ -11,9 +11,10 @@ Run::
     python examples/drop_impact_wet.py --openmp --paper          # L3 -> L1, 2 ms
     python examples/drop_impact_wet.py --openmp --no-adaptive --level 1
 
-Known limit: after contact the film's liquid-gas interface is not stable
-at these sound speeds (the monitors stop the run; see docs/stability.md),
-so the quick default ends at 0.1 ms, before the drop touches the film.
+Particle shifting (``--shift-coeff 1``) is on by default.  Without it
+(``--shift-coeff 0``, the scheme as printed) the flat film's liquid-gas
+interface goes unstable before contact at these sound speeds
+(docs/stability.md); with it the quick size runs through the impact.
 
 Measured: crown height and width (``results.json``, ``*_measured.png``).
 Output: PySPH files (``pysph view``, ``pysph dump_vtk``) and PNGs by phase,

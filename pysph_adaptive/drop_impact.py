@@ -51,9 +51,11 @@ class DropImpact(TwoPhaseApplication):
     diameter = D
     #: Distance between the centres of consecutive drops (Sec. 4.2).
     drop_pitch = 2 * D
-    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.1e-3,
+    #: Particle shifting (A = 1, all phases) is on: without it the flat
+    #: film goes unstable before the drop touches it (docs/parameters.md).
+    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.25e-3,
                     adaptive=True, cr_gas=1.2, cr_liquid=1.0, level=1,
-                    coarsest_level=0, drops=1)
+                    coarsest_level=0, drops=1, shift_coeff=1.0)
     paper = dict(level=3, coarsest_level=1, final_time=2e-3)
 
     def add_scene_options(self, group):
