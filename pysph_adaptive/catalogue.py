@@ -8,17 +8,17 @@ cores (see docs/scenes.md).
 #: (file, paper section, what it is, quick default, quick run time)
 SCENES = [
     ('examples/drop_impact_wet.py', '4.1', 'drop impact on a wet surface',
-     'adaptive gas L1 -> L0, t = 0.1 ms', '3 min'),
+     'adaptive gas L1 -> L0, t = 0.25 ms', '4 min'),
     ('examples/drop_impact_dry.py', '4.2', 'drop impact on a dry surface '
-     '(--drops 3: Fig. 13)', 'adaptive gas L1 -> L0, t = 0.15 ms',
-     '1.5 min'),
+     '(--drops 3: Fig. 13)', 'adaptive gas L1 -> L0, t = 0.3 ms',
+     '3.5 min'),
     ('examples/drop_impact_pool.py', '4.3', 'drop impact on a deep pool, '
      'both phases adaptive', 'adaptive L1 -> L0, t = 0.15 ms', '4 min'),
     ('examples/cylinder_water_entry.py', '4.4', 'water entry of a free-'
      'falling cylinder (--prescribed-speed)', 'adaptive liquid 5 -> 20 '
      'mm, t = 0.025 s', '6 min'),
     ('examples/dam_break_gate.py', '4.5', 'dam break with a lifting gate',
-     'adaptive 4 -> 16 mm, t = 0.035 s', '4 min'),
+     'adaptive 4 -> 16 mm, t = 0.05 s', '4.5 min'),
 ]
 
 
