@@ -128,8 +128,8 @@ class TwoPhaseApplication(Application):
                            dest='cfl_acoustic', help='Safety factor of the '
                            'acoustic time-step limit, (0, 1].')
         add_bool_argument(group, 'adaptive', dest='adaptive',
-                          help='Adaptive resolution (Sec. 3) in the phases '
-                          'the scene adapts.',
+                          help='Use adaptive resolution (Sec. 3) in the '
+                          'phases the scene adapts.',
                           default=d.get('adaptive', False))
         group.add_argument('--cr-gas', type=float,
                            default=d.get('cr_gas', 1.1), dest='cr_gas',
@@ -163,8 +163,9 @@ class TwoPhaseApplication(Application):
                            dest='output_at_times', metavar='T1,T2,...',
                            help='Also write output at these times (s).')
         add_bool_argument(group, 'monitor', dest='monitor',
-                          help='Stability monitors: stop a diverging run '
-                          'cleanly, keeping its last good state.',
+                          help='Run the stability monitors: stop a '
+                          'diverging run cleanly, keeping its last good '
+                          'state.',
                           default=True)
         group.add_argument('--monitor-every', type=int, default=None,
                            dest='monitor_every', help='Steps between '
