@@ -37,6 +37,11 @@ def liquid_region(pts, film, centres, diameter):
     return inside
 
 
+#: Smallest connected group of lifted liquid particles that counts as the
+#: crown (or the drop) in :meth:`DropImpact.crown`.
+CROWN_MIN_PARTICLES = 10
+
+
 class DropImpact(TwoPhaseApplication):
     """Drops falling on a liquid layer (or a dry wall) in air.
 
@@ -189,9 +194,11 @@ class DropImpact(TwoPhaseApplication):
         Height: how far the highest liquid particle outside the drop's
         footprint (|x - x_c| > D/2) lies above the film's initial top row
         (at H_f - dx/2).  Width: twice the largest |x - x_c| of liquid more
-        than one spacing above that row that has at least three such
-        particles within 2.5 dx, so that a film particle lifted far from the
-        drop is not taken for the crown.  Before the
+        than one spacing above that row that belongs to a connected group
+        (neighbours within 2.5 dx) of at least ``CROWN_MIN_PARTICLES``
+        such particles.  A few film particles lifted far from the drop
+        (where the film's waves meet across the periodic boundary) are not
+        the crown.  Before the
         impact the height is about 0 and the width is the drop's diameter.
         """
         liq = arrays['liquid']
@@ -203,11 +210,16 @@ class DropImpact(TwoPhaseApplication):
         above = y > top_row + self.dx
         if not above.any():
             return height, np.nan
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
         from scipy.spatial import cKDTree
         pts = np.c_[x[above], y[above]]
-        near = cKDTree(pts).query_ball_point(pts, 2.5 * self.dx,
-                                             return_length=True)
-        crown = near > 3          # itself and at least three others
+        pairs = cKDTree(pts).query_pairs(2.5 * self.dx, output_type='ndarray')
+        graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])),
+                           shape=(len(pts), len(pts)))
+        _, label = connected_components(graph, directed=False)
+        size = np.bincount(label)
+        crown = size[label] >= CROWN_MIN_PARTICLES
         if not crown.any():
             return height, np.nan
         width = 2 * np.abs(pts[crown, 0] - xc).max()

@@ -8,14 +8,15 @@ from drop_impact_wet import DropImpactWet
 def _film_with_crown(dx, xc, film, crown_half_width, stray_x=None):
     xs = np.arange(0.5 * dx, 2 * xc, dx)
     x, y = [a.ravel() for a in np.meshgrid(xs, np.arange(0.5 * dx, film, dx))]
-    # two crown walls, two particles thick, 4 dx high, whose outer faces
+    # two crown walls, three particles thick, 4 dx high, whose outer faces
     # are at xc -/+ crown_half_width
-    wall_y = np.tile(film + dx * np.arange(1, 5), 2)
+    wall_y = np.tile(film + dx * np.arange(1, 5), 3)
     for side in (-1, 1):
-        wx = xc + side * (crown_half_width - dx * np.repeat([0, 1], 4))
+        wx = xc + side * (crown_half_width - dx * np.repeat([0, 1, 2], 4))
         x, y = np.r_[x, wx], np.r_[y, wall_y]
-    if stray_x is not None:           # one film particle lifted far away
-        x, y = np.r_[x, stray_x], np.r_[y, film + 1.5 * dx]
+    if stray_x is not None:   # a bump of four film particles far away
+        x = np.r_[x, stray_x + dx * np.array([0, 1, 0, 1])]
+        y = np.r_[y, film + dx * np.array([1.5, 1.5, 2.5, 2.5])]
     return {'liquid': get_particle_array(name='liquid', x=x, y=y)}
 
 
