@@ -8,13 +8,16 @@ and ``--coarsest-level`` with C_r = ``--cr-gas`` (default 1.2).
 Run::
 
     python examples/drop_impact_wet.py --openmp                  # quick
+    python examples/drop_impact_wet.py --openmp --tf 2e-3        # quick size to 2 ms, ~17 min
     python examples/drop_impact_wet.py --openmp --paper          # L3 -> L1, 2 ms
     python examples/drop_impact_wet.py --openmp --no-adaptive --level 1
 
 Particle shifting (``--shift-coeff 1``) is on by default.  Without it
 (``--shift-coeff 0``, the scheme as printed) the flat film's liquid-gas
 interface goes unstable before contact at these sound speeds
-(docs/stability.md); with it the quick size runs through the impact.
+(docs/stability.md); with it the quick size runs through the impact to
+the paper's 2 ms (measured: 30,647 steps, 960 s, crown 3.74 mm high and
+9.14 mm wide at 2 ms; docs/scenes.md).
 
 Measured: crown height and width (``results.json``, ``*_measured.png``).
 Output: PySPH files (``pysph view``, ``pysph dump_vtk``) and PNGs by phase,
