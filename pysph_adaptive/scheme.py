@@ -152,6 +152,13 @@ class YangKongScheme(Scheme):
     band_every, adapt_every : int
         Steps between reference-spacing refreshes (paper: 200) and between
         split/merge passes (default 1) when a phase adapts.
+    shift_coeff : float
+        Particle-shifting strength A >= 0 of
+        :class:`~pysph_adaptive.equations.ParticleShift` (not in the
+        paper); 0 (default) is the scheme as printed.  The drop scenes and
+        the dam break use 1 (measured in docs/parameters.md).
+    shift_phases : tuple of str
+        Phases that are shifted when ``shift_coeff > 0``.
     continuity_across : str
         ``'volume'`` (default; see :class:`~pysph_adaptive.equations.ContinuityOtherPhase`)
         or ``'mass'`` (Eq. (11) literally, with :math:`m_j` of the other phase).
