@@ -7,7 +7,9 @@ Predict-evaluate-correct, one force evaluation per step:
 * correct: u = u0 + dt a, x = x0 + dt (u0 + u)/2, rho = rho0 + dt drho.
 
 Positions move with the particle velocity (no XSPH), so no equation is
-needed for dx/dt.
+needed for dx/dt.  The ``Shifted*`` steps add the particle shift of
+:class:`~pysph_adaptive.equations.ParticleShift` to the corrected position,
+for the phases a scene shifts.
 """
 from pysph.sph.integrator import PECIntegrator
 from pysph.sph.integrator_step import IntegratorStep
