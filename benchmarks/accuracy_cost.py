@@ -140,7 +140,9 @@ def run_one(scene, label, args, out, openmp, pfreq):
     try:
         app.run(argv)
     except SystemExit as exc:          # a monitor stopped a diverging run
-        status = 'stopped by monitor: %s' % exc
+        # the run directory is a temporary one: keep the path relative
+        status = 'stopped by monitor: %s' % str(exc).replace(
+            os.path.dirname(os.path.abspath(out)) + os.sep, '')
     wall, cpu = counter['tool'].wall, counter['tool'].cpu
     files = get_files(out, 'run')
     snaps = [load(f) for f in files]
