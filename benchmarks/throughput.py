@@ -136,8 +136,8 @@ def main():
                        tempfile.mkdtemp())
         print('RESULT ' + json.dumps(res))
         return
-    cases = ['wcsph', 'wcsph_h1.5', 'yk_two_phase', 'yk_liquid_only', 'wet_film_gas',
-             'wet_film_no_gas']
+    cases = ['wcsph', 'wcsph_h1.5', 'yk_two_phase', 'yk_liquid_only',
+             'wet_film_gas', 'wet_film_no_gas']
     cmd = [sys.executable, os.path.abspath(__file__), '--n', str(args.n),
            '--steps', str(args.steps)] + (['--openmp'] if args.openmp else [])
     results = {}

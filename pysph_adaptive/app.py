@@ -230,17 +230,12 @@ class TwoPhaseApplication(Application):
             self._restart_data = self._read_restart(o.restart_file)
 
     def _shift_phases(self, text):
+        """``--shift-phases`` as a tuple (the scheme checks the names)."""
         if not self.options.shift_coeff > 0:
             return ()
         if text.strip() == 'all':
             return tuple(self.effects.phases)
-        names = tuple(n.strip() for n in text.split(',') if n.strip())
-        for n in names:
-            if n not in self.effects.phases:
-                raise ValueError('shift-phases: %r is not a phase of this '
-                                 'scene (%s)' % (n, ', '.join(
-                                     self.effects.phases)))
-        return names
+        return tuple(n.strip() for n in text.split(',') if n.strip())
 
     def consume_scene_options(self):
         """Read and validate scene-specific options (raise ValueError)."""

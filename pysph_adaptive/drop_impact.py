@@ -198,8 +198,8 @@ class DropImpact(TwoPhaseApplication):
         (neighbours within 2.5 dx) of at least ``CROWN_MIN_PARTICLES``
         such particles.  A few film particles lifted far from the drop
         (where the film's waves meet across the periodic boundary) are not
-        the crown.  Before the
-        impact the height is about 0 and the width is the drop's diameter.
+        the crown.  Before the impact the height is about 0 and the width
+        is the drop's diameter.
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')

@@ -464,7 +464,8 @@ class CloseParticleRepulsion(Equation):
 
     :math:`V = m/\rho`; :math:`V^{1/d}` is the ``dsv`` of
     :class:`VolumeSpacing`, computed once per particle per evaluation (the
-    per-pair powers took 40 % of a step).  Eq. (15) prints the term with a plus sign; since
+    per-pair powers took 40 % of a step).  Eq. (15) prints the term with a
+    plus sign; since
     :math:`\nabla_i \bar W_{ij}` points from *i* towards *j*, a plus would
     pull close pairs together, so the sign here makes the force repulsive as
     the text describes.  Defaults (see the scheme): :math:`\chi = 0.05`
@@ -473,8 +474,7 @@ class CloseParticleRepulsion(Equation):
     0.8 of the local spacing, so never on an ordered lattice).
     """
 
-    def __init__(self, dest, sources, chi=0.05, zeta=4.0, eps=0.8, p_ref=0.0,
-                 dim=2):
+    def __init__(self, dest, sources, chi=0.05, zeta=4.0, eps=0.8, p_ref=0.0):
         self.chi = chi
         self.zeta = zeta
         self.eps = eps

@@ -173,9 +173,10 @@ class ShiftedFluidStep(FluidStep):
         d_rho[d_idx] = d_rho0[d_idx] + dt * d_arho[d_idx]
 
 
-class ShiftedFluidVariableHStep(FluidStep):
+class ShiftedFluidVariableHStep(FluidVariableHStep):
     """:class:`FluidVariableHStep` with the particle shift of
-    :class:`ShiftedFluidStep`."""
+    :class:`ShiftedFluidStep`.  PySPH builds each step method from its own
+    source (no ``super()`` calls), so ``stage2`` is written out again."""
 
     def stage2(self, d_idx, d_x0, d_y0, d_z0, d_x, d_y, d_z, d_u0, d_v0,
                d_w0, d_u, d_v, d_w, d_rho0, d_rho, d_au, d_av, d_aw, d_arho,

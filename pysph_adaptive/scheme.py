@@ -359,7 +359,7 @@ class YangKongScheme(Scheme):
             if fx.repulsion:
                 forces.append(eq.CloseParticleRepulsion(
                     dest=f, sources=fluids, chi=self.chi, zeta=self.zeta,
-                    eps=self.eps, p_ref=self.p_ref, dim=self.dim))
+                    eps=self.eps, p_ref=self.p_ref))
             if fx.gravity is not None:
                 forces.append(eq.Gravity(dest=f, sources=None, gx=g[0],
                                          gy=g[1], gz=g[2]))

@@ -25,7 +25,7 @@ from drop_impact_wet import DropImpactWet
     (['--neighbour-count', 'exact'], 'invalid choice'),
     (['--shift-coeff=-1'], r'shift_coeff .* must be >= 0'),
     (['--shift-coeff', '1', '--shift-phases', 'oil'],
-     "shift-phases: 'oil' is not a phase of this scene"),
+     "shift_phases: 'oil' is not a phase of this scene"),
 ])
 def test_drop_impact_rejects_bad_input(tmp_path, capsys, args, match):
     app = DropImpactWet()
