@@ -1,35 +1,44 @@
 """What accuracy costs in time: uniform and adaptive runs side by side.
 
-Runs, one after another in this process, uniform Levels 1, 2, 3 (Level 3,
-the finest, is the reference) and adaptive runs with C_r = 1.05, 1.1, 1.2
-(liquid and interface at Level 3, gas coarsening to Level 1) to the same
+Runs, one after another in this process, three uniform levels (the finest
+is the reference) and adaptive runs with C_r = 1.05, 1.1, 1.2 (liquid and
+interface at the finest level, gas coarsening to the coarsest) to the same
 end time, and records for each: wall and CPU time, steps, particle-steps
 (sum over steps of the particle count), time-averaged and min/max R_N per
-phase, splits and merges, and the error against Level 3:
+phase, splits and merges, and the error against the reference:
 
 * ``interface``: mean distance between the run's liquid--gas interface and
-  Level 3's at the same times (colour function of the liquid on a common
-  grid, :mod:`pysph_adaptive.metrics`), averaged over the compared times;
-* ``front``: relative error of the scene's measured quantity (the surge
-  front position for ``column``);
-* ``perimeter_ratio``: interface length over Level 3's on the same grid
-  (above 1: a rougher, noisier interface; used for Eq. 8 vs Eq. 9 with
-  ``--h-compare``);
+  the reference's at the same times (colour function of the liquid on a
+  common grid, :mod:`pysph_adaptive.metrics`), averaged over the compared
+  times;
+* the scene's measured quantities (``crown_height_mm`` and
+  ``crown_width_mm`` for ``wet``): the mean absolute difference over the
+  compared times where both runs define them, and ``*_rel_final``, the
+  relative error at the end time; for ``column``, ``front``, the relative
+  error of the surge-front position;
+* ``perimeter_ratio``: interface length over the reference's on the same
+  grid (above 1: a rougher, noisier interface; used for Eq. 8 vs Eq. 9
+  with ``--h-compare``);
 * mass drift per phase (relative).
 
-Efficiency = (speed-up vs Level 3) / (particle-steps of Level 3 /
-particle-steps of the run): 1 means the run costs exactly its particle
-count.
+Efficiency = (speed-up vs the reference) / (particle-steps of the
+reference / particle-steps of the run): 1 means the run costs exactly its
+particle count.
 
-Scenes: ``column`` (default; a liquid column collapsing in a gas-filled
-tank, ``pysph_adaptive.testing.BoxScene``; Levels 1/2/3 = 8/4/2 mm; the
-adaptive runs coarsen the gas from 2 to 4 mm) and
-``wet`` (``examples/drop_impact_wet.py``; Levels 1/2/3 of Table 1).
+Scenes:
+
+* ``wet`` (default; ``examples/drop_impact_wet.py``).  ``--paper``: the
+  paper's 20 x 10 mm domain, Levels 1/2/3 of Table 1, to 2 ms (does not
+  finish on two cores).  ``--quick``: an 8 x 4 mm domain with Levels 0/1/2
+  = 0.2/0.1/0.05 mm (reference Level 2), to 0.25 ms.
+* ``column``: a liquid column collapsing in a gas-filled tank
+  (``pysph_adaptive.testing.BoxScene``); Levels 1/2/3 = 8/4/2 mm; the
+  adaptive runs coarsen the gas from 2 to 4 mm.
 
 Usage::
 
-    python benchmarks/accuracy_cost.py                    # column, quick
-    python benchmarks/accuracy_cost.py --scene wet --openmp
+    python benchmarks/accuracy_cost.py --openmp           # wet, quick
+    python benchmarks/accuracy_cost.py --scene column --openmp
     python benchmarks/accuracy_cost.py --tiny             # a few steps
 
 Writes ``benchmarks/results/accuracy_cost_<scene>_<size>.json`` and
@@ -94,24 +103,42 @@ def column_scene(size):
         runs.append(('adaptive Cr=%g' % cr, lattice(levels[3]) + [
             '--adaptive', '--cr-gas', cr, '--coarsen', 2,
             '--band-every', 20]))
-    return dict(cls=BoxScene, base=base, runs=runs, extent=(0, 0.08, 0, 0.048),
-                cell=0.5e-3, periodic_x=None, tf=tf, spacing=levels)
+    return dict(cls=BoxScene, base=base, runs=runs, reference='uniform L3',
+                extent=(0, 0.08, 0, 0.048), cell=0.5e-3, periodic_x=None,
+                tf=tf, front=front_position, domain_mm=(80.0, 48.0),
+                spacing=levels)
 
 
 def wet_scene(size):
-    from drop_impact_wet import DropImpactWet, WIDTH, HEIGHT, LEVEL_SPACING
-    tf = {'tiny': 2e-7, 'quick': 0.15e-3, 'paper': 2e-3}[size]
+    """The wet film.  ``paper``: the paper's 20 x 10 mm domain, Levels
+    1/2/3 (reference Level 3), to 2 ms.  ``quick`` and ``tiny``: an 8 x 4 mm
+    domain (the drop and the crown to 0.25 ms fit in it; the periodic film
+    is shorter) with Levels 0/1/2 = 0.2/0.1/0.05 mm (reference Level 2), so
+    that the finest uniform run fits on two cores; the adaptive runs keep
+    the liquid at the finest level and coarsen the gas by two levels, as
+    the paper's Level 3 -> 1 runs do."""
+    from drop_impact_wet import D, DropImpactWet, LEVEL_SPACING
+    if size == 'paper':
+        cls, levels, tf = DropImpactWet, (1, 2, 3), 2e-3
+    else:
+        class SmallWet(DropImpactWet):
+            width = 8 * D
+            height = 4 * D
+        cls, levels = SmallWet, (0, 1, 2)
+        tf = {'tiny': 2e-6, 'quick': 0.25e-3}[size]
     base = ['--tf', tf]
     runs = [('uniform L%d' % k, ['--no-adaptive', '--level', k])
-            for k in (1, 2, 3)]
+            for k in levels]
     for cr in (1.05, 1.1, 1.2):
-        runs.append(('adaptive Cr=%g' % cr, ['--adaptive', '--level', 3,
-                                             '--coarsest-level', 1,
-                                             '--cr-gas', cr]))
-    return dict(cls=DropImpactWet, base=base, runs=runs,
-                extent=(0, WIDTH, -0.0, 0.5 * HEIGHT), cell=0.0125e-3,
-                periodic_x=(0.0, WIDTH), tf=tf,
-                spacing={k: LEVEL_SPACING[k] for k in (1, 2, 3)})
+        runs.append(('adaptive Cr=%g' % cr, ['--adaptive', '--level',
+                                             levels[-1], '--coarsest-level',
+                                             levels[0], '--cr-gas', cr]))
+    return dict(cls=cls, base=base, runs=runs,
+                reference='uniform L%d' % levels[-1],
+                extent=(0, cls.width, 0.0, cls.height),
+                cell=0.0125e-3, periodic_x=(0.0, cls.width), tf=tf,
+                front=None, domain_mm=(cls.width * 1e3, cls.height * 1e3),
+                spacing={k: LEVEL_SPACING[k] for k in levels})
 
 
 SCENES = {'column': column_scene, 'wet': wet_scene}
@@ -150,6 +177,13 @@ def run_one(scene, label, args, out, openmp, pfreq):
                wall_time=wall,
                cpu_time=cpu, steps=int(app.solver.count),
                particle_steps=int(counter['tool'].particle_steps))
+    # The scene's own measured quantities (crown height and width for the
+    # wet film) at every output.
+    rec['measures'] = []
+    for snap in snaps:
+        t = float(snap['solver_data']['t'])
+        m = {k: float(v) for k, v in app.measure(snap['arrays'], t).items()}
+        rec['measures'].append(dict(t=t, **m))
     tool = app.adaptivity_tool()
     first, last = snaps[0]['arrays'], snaps[-1]['arrays']
     for ph in ('liquid', 'gas'):
@@ -178,31 +212,58 @@ def front_position(arrays):
     return float(np.percentile(x, 99.5)) if len(x) else 0.0
 
 
-def errors(scene, snaps, ref_snaps):
+def relative_error(a, r):
+    """|a - r| / |r|; NaN where either is undefined (e.g. no crown yet)."""
+    if not (np.isfinite(a) and np.isfinite(r)) or r == 0:
+        return float('nan')
+    return abs(a - r) / abs(r)
+
+
+def errors(scene, rec, snaps, ref_rec, ref_snaps):
+    """Errors of one run against the reference run at the reference's
+    output times (the first, initial, output is skipped)."""
     from pysph_adaptive.metrics import (grid, interface_length, liquid_mask,
                                         mean_interface_distance)
     x0, x1, y0, y1 = scene['extent']
     gx, gy = grid(x0, x1, y0, y1, scene['cell'])
     by_t = {round(s['solver_data']['t'], 12): s for s in snaps}
-    dist, front, rough = [], [], []
-    for ref in ref_snaps[1:]:
+    meas = {round(m['t'], 12): m for m in rec['measures']}
+    dist, front, rough, times = [], [], [], []
+    quantity = {}
+    for ref, ref_m in zip(ref_snaps[1:], ref_rec['measures'][1:]):
         t = round(ref['solver_data']['t'], 12)
         if t not in by_t:
             continue
+        times.append(t)
         a, r = by_t[t]['arrays'], ref['arrays']
         ma = liquid_mask(a['liquid'], gx, gy, scene['periodic_x'])
         mr = liquid_mask(r['liquid'], gx, gy, scene['periodic_x'])
         dist.append(mean_interface_distance(ma, mr, scene['cell']))
         rough.append(interface_length(ma, 1.0) /
                      max(interface_length(mr, 1.0), 1.0))
-        fr = front_position(r)
-        front.append(abs(front_position(a) - fr) / max(fr, 1e-30))
-    return dict(interface=float(np.mean(dist)) if dist else float('nan'),
-                interface_final=float(dist[-1]) if dist else float('nan'),
-                front=float(np.mean(front)) if front else float('nan'),
-                perimeter_ratio=float(np.mean(rough)) if rough else
-                float('nan'),
-                compared_times=len(dist))
+        if scene['front'] is not None:
+            fr = scene['front'](r)
+            front.append(abs(scene['front'](a) - fr) / max(fr, 1e-30))
+        for k, v in ref_m.items():
+            if k != 't':
+                quantity.setdefault(k, []).append((meas[t][k], v))
+
+    def mean(v):
+        v = [e for e in v if np.isfinite(e)]
+        return float(np.mean(v)) if v else float('nan')
+    out = dict(interface=mean(dist) if dist else float('nan'),
+               interface_final=float(dist[-1]) if dist else float('nan'),
+               front=mean(front),
+               perimeter_ratio=mean(rough),
+               compared_times=len(dist), times=times)
+    # Each measured quantity: the mean absolute difference over the compared
+    # times where both runs define it (before the impact a crown height is
+    # about 0, so a relative error there means nothing), and the relative
+    # error at the last compared time.
+    for k, pairs in quantity.items():
+        out[k] = mean([abs(a - r) for a, r in pairs])
+        out[k + '_rel_final'] = relative_error(*pairs[-1])
+    return out
 
 
 def machine():
@@ -221,13 +282,13 @@ def plot(result, fname):
     import matplotlib.pyplot as plt
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
     for r in result['runs']:
-        if r['label'].startswith('uniform L3'):
+        if r['label'] == result['reference']:
             continue
         mk = 'o' if r['label'].startswith('uniform') else 's'
         ax.loglog(r['wall_time'], r['error']['interface'] * 1e3, mk,
                   label=r['label'])
     ax.set_xlabel('wall time (s)')
-    ax.set_ylabel('mean interface distance to Level 3 (mm)')
+    ax.set_ylabel('mean interface distance to %s (mm)' % result['reference'])
     ax.grid(alpha=0.3, which='both')
     ax.legend(fontsize=8)
     ax.set_title('Cost of accuracy (%s, %s)' % (result['scene'],
@@ -238,7 +299,7 @@ def plot(result, fname):
             ax2.plot(np.array(s['t']), 100 * np.array(s['RN_gas']),
                      label=r['label'] + ' gas')
     ax2.set_xlabel('t (s)')
-    ax2.set_ylabel('R_N (%) vs uniform Level 3')
+    ax2.set_ylabel('R_N (%%) vs %s' % result['reference'])
     ax2.set_ylim(bottom=0)
     ax2.grid(alpha=0.3)
     ax2.legend(fontsize=8)
@@ -249,7 +310,7 @@ def plot(result, fname):
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split('\n')[0])
-    p.add_argument('--scene', choices=sorted(SCENES), default='column')
+    p.add_argument('--scene', choices=sorted(SCENES), default='wet')
     size = p.add_mutually_exclusive_group()
     size.add_argument('--quick', dest='size', action='store_const',
                       const='quick')
@@ -277,9 +338,10 @@ def main(argv=None):
         runs.append(('adaptive Cr=1.1 eq8', base + ['--h-update', 'eq8']))
     if opts.only:
         keep = opts.only.split(',')
-        runs = [r for r in runs if r[0] in keep or r[0].startswith('uniform L3')]
+        runs = [r for r in runs if r[0] in keep or r[0] == scene['reference']]
     results, snaps = [], {}
-    for label, args in sorted(runs, key=lambda r: r[0] != 'uniform L3'):
+    refl = scene['reference']
+    for label, args in sorted(runs, key=lambda r: r[0] != refl):
         # Output at common times: a fixed number of outputs by time.
         out = os.path.join(work, label.replace(' ', '_').replace('=', ''))
         print('accuracy_cost: running %s ...' % label, flush=True)
@@ -292,15 +354,16 @@ def main(argv=None):
         print('accuracy_cost: %s: %.1f s wall, %d steps, %.3g particle-steps'
               % (label, rec['wall_time'], rec['steps'],
                  rec['particle_steps']), flush=True)
-    ref = next(r for r in results if r['label'] == 'uniform L3')
+    ref = next(r for r in results if r['label'] == refl)
     for r in results:
-        r['error'] = errors(scene, snaps[r['label']], snaps['uniform L3'])
-        r['speedup_vs_L3'] = ref['wall_time'] / r['wall_time']
+        r['error'] = errors(scene, r, snaps[r['label']], ref, snaps[refl])
+        r['speedup_vs_reference'] = ref['wall_time'] / r['wall_time']
         ideal = ref['particle_steps'] / max(r['particle_steps'], 1)
         r['ideal_speedup'] = ideal
-        r['efficiency'] = r['speedup_vs_L3'] / ideal
+        r['efficiency'] = r['speedup_vs_reference'] / ideal
     result = dict(scene=opts.scene, size=opts.size, openmp=opts.openmp,
-                  tf=scene['tf'], spacing=scene['spacing'],
+                  tf=scene['tf'], spacing=scene['spacing'], reference=refl,
+                  domain_mm=scene['domain_mm'],
                   machine=machine(), runs=results)
     os.makedirs(opts.results, exist_ok=True)
     fname = os.path.join(opts.results, 'accuracy_cost_%s_%s.json'
@@ -308,14 +371,16 @@ def main(argv=None):
     with open(fname, 'w') as fp:
         json.dump(result, fp, indent=1)
     print('accuracy_cost: wrote', fname)
+    names = sorted(k + '_rel_final' for k in ref['measures'][0] if k != 't')
     print('%-18s %9s %7s %12s %8s %9s %8s %10s' % (
         'run', 'wall(s)', 'steps', 'part-steps', 'speedup', 'ideal',
-        'effic.', 'iface(mm)'))
+        'effic.', 'iface(mm)') + ''.join(' %14s' % n for n in names))
     for r in results:
         print('%-18s %9.1f %7d %12.4g %8.2f %9.2f %8.2f %10.4f' % (
             r['label'], r['wall_time'], r['steps'], r['particle_steps'],
-            r['speedup_vs_L3'], r['ideal_speedup'], r['efficiency'],
-            r['error']['interface'] * 1e3))
+            r['speedup_vs_reference'], r['ideal_speedup'], r['efficiency'],
+            r['error']['interface'] * 1e3) + ''.join(
+                ' %14.3g' % r['error'].get(n, np.nan) for n in names))
     if opts.plot_dir:
         os.makedirs(opts.plot_dir, exist_ok=True)
         png = os.path.join(opts.plot_dir, 'accuracy_cost_%s_%s.png'

@@ -10,7 +10,7 @@ sys.path.insert(0, os.path.join(ROOT, 'benchmarks'))
 
 def test_accuracy_cost_tiny(tmp_path):
     import accuracy_cost
-    result = accuracy_cost.main(['--tiny', '--only', 'uniform L1,adaptive '
+    result = accuracy_cost.main(['--scene', 'column', '--tiny', '--only', 'uniform L1,adaptive '
                                  'Cr=1.2', '--results', str(tmp_path),
                                  '--plot-dir', str(tmp_path)])
     fname = tmp_path / 'accuracy_cost_column_tiny.json'
@@ -30,3 +30,28 @@ def test_accuracy_cost_tiny(tmp_path):
     assert 0 < ad['RN_gas']['mean'] < 1
     assert 'cpus' in saved['machine']
     assert (tmp_path / 'accuracy_cost_column_tiny.png').exists()
+
+
+def test_accuracy_cost_wet_tiny(tmp_path):
+    """The default scene (wet film, reduced domain, reference Level 2)."""
+    import accuracy_cost
+    result = accuracy_cost.main(['--tiny', '--only', 'uniform L0,adaptive '
+                                 'Cr=1.2', '--results', str(tmp_path),
+                                 '--plot-dir', str(tmp_path)])
+    assert result['scene'] == 'wet' and result['reference'] == 'uniform L2'
+    runs = {r['label']: r for r in result['runs']}
+    assert list(runs) == ['uniform L2', 'uniform L0', 'adaptive Cr=1.2']
+    ref, coarse = runs['uniform L2'], runs['uniform L0']
+    assert ref['error']['interface'] == 0.0
+    assert ref['error']['crown_width_mm'] == 0.0
+    # 0.2 mm against 0.05 mm: the drop's outline differs measurably.
+    assert coarse['error']['interface'] > 1e-5
+    assert coarse['error']['crown_width_mm'] > 0.0
+    for r in result['runs']:
+        assert len(r['measures']) == 5          # initial + 4 compared times
+        assert abs(r['mass_drift_liquid']) < 1e-12
+        assert abs(r['mass_drift_gas']) < 1e-12
+    ad = runs['adaptive Cr=1.2']
+    assert ad['particle_steps'] < ref['particle_steps']
+    assert 0 < ad['RN_gas']['mean'] < 1
+    assert (tmp_path / 'accuracy_cost_wet_tiny.json').exists()
