@@ -176,7 +176,8 @@ def run_one(scene, label, args, out, openmp, pfreq):
     rec = dict(label=label, status=status, args=[str(a) for a in args],
                wall_time=wall,
                cpu_time=cpu, steps=int(app.solver.count),
-               particle_steps=int(counter['tool'].particle_steps))
+               particle_steps=int(counter['tool'].particle_steps),
+               t_reached=float(app.solver.t))
     # The scene's own measured quantities (crown height and width for the
     # wet film) at every output.
     rec['measures'] = []
@@ -204,6 +205,21 @@ def run_one(scene, label, args, out, openmp, pfreq):
         rec['RN_series'] = {k: s[k].tolist() for k in s if k == 't' or
                             k.startswith('RN_')}
     return rec, snaps
+
+
+def extrapolate(rec, tf):
+    """Scale a run stopped after ``--max-steps`` to the end time ``tf``
+    by the time it reached; marks every scaled number as extrapolated."""
+    scale = tf / rec['t_reached']
+    rec['extrapolated'] = dict(
+        factor=scale, measured_wall_time=rec['wall_time'],
+        measured_steps=rec['steps'],
+        measured_particle_steps=rec['particle_steps'],
+        note='wall time, CPU time, steps and particle-steps scaled by '
+        'tf / t_reached from the first %d steps; particle counts after '
+        'those steps are assumed to hold' % rec['steps'])
+    for k in ('wall_time', 'cpu_time', 'steps', 'particle_steps'):
+        rec[k] = rec[k] * scale
 
 
 def front_position(arrays):
@@ -324,6 +340,11 @@ def main(argv=None):
     p.add_argument('--h-compare', action='store_true',
                    help='also run adaptive C_r = 1.1 with the Eq. (8) '
                    'h-update (interface noise, Figs. 8-9)')
+    p.add_argument('--max-steps', type=int, default=0,
+                   help='EXTRAPOLATION: run every case for this many steps '
+                   'only and scale its wall time, steps and particle-steps '
+                   'by tf / (time reached); no errors are computed.  For '
+                   'the paper size, which does not finish on two cores.')
     p.add_argument('--outputs', type=int, default=4,
                    help='number of compared times (default 4)')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
@@ -346,9 +367,15 @@ def main(argv=None):
         out = os.path.join(work, label.replace(' ', '_').replace('=', ''))
         print('accuracy_cost: running %s ...' % label, flush=True)
         pfreq = 10 ** 9
-        rec, s = run_one(scene, label, args + ['--output-at-times'] + [
-            ','.join('%.10g' % (scene['tf'] * (k + 1) / opts.outputs)
-                     for k in range(opts.outputs))], out, opts.openmp, pfreq)
+        if opts.max_steps:
+            extra = ['--max-steps', opts.max_steps]
+        else:
+            extra = ['--output-at-times', ','.join(
+                '%.10g' % (scene['tf'] * (k + 1) / opts.outputs)
+                for k in range(opts.outputs))]
+        rec, s = run_one(scene, label, args + extra, out, opts.openmp, pfreq)
+        if opts.max_steps:
+            extrapolate(rec, scene['tf'])
         results.append(rec)
         snaps[label] = s
         print('accuracy_cost: %s: %.1f s wall, %d steps, %.3g particle-steps'
@@ -356,7 +383,11 @@ def main(argv=None):
                  rec['particle_steps']), flush=True)
     ref = next(r for r in results if r['label'] == refl)
     for r in results:
-        r['error'] = errors(scene, r, snaps[r['label']], ref, snaps[refl])
+        if opts.max_steps:      # no common output times: no errors
+            r['error'] = dict(interface=float('nan'))
+        else:
+            r['error'] = errors(scene, r, snaps[r['label']], ref,
+                                snaps[refl])
         r['speedup_vs_reference'] = ref['wall_time'] / r['wall_time']
         ideal = ref['particle_steps'] / max(r['particle_steps'], 1)
         r['ideal_speedup'] = ideal
@@ -366,8 +397,10 @@ def main(argv=None):
                   domain_mm=scene['domain_mm'],
                   machine=machine(), runs=results)
     os.makedirs(opts.results, exist_ok=True)
+    tag = opts.size + ('_extrapolated' if opts.max_steps else '')
+    result['extrapolated'] = bool(opts.max_steps)
     fname = os.path.join(opts.results, 'accuracy_cost_%s_%s.json'
-                         % (opts.scene, opts.size))
+                         % (opts.scene, tag))
     with open(fname, 'w') as fp:
         json.dump(result, fp, indent=1)
     print('accuracy_cost: wrote', fname)
@@ -381,10 +414,10 @@ def main(argv=None):
             r['speedup_vs_reference'], r['ideal_speedup'], r['efficiency'],
             r['error']['interface'] * 1e3) + ''.join(
                 ' %14.3g' % r['error'].get(n, np.nan) for n in names))
-    if opts.plot_dir:
+    if opts.plot_dir and not opts.max_steps:
         os.makedirs(opts.plot_dir, exist_ok=True)
         png = os.path.join(opts.plot_dir, 'accuracy_cost_%s_%s.png'
-                           % (opts.scene, opts.size))
+                           % (opts.scene, tag))
         plot(result, png)
         print('accuracy_cost: wrote', png)
     return result
