@@ -27,6 +27,11 @@ from .scene import SceneEffects
 
 #: Default monitor speed limit, in multiples of a scene's reference speed.
 SPEED_FACTOR = 20
+#: Default monitor bound on the liquid's |rho - rho_r| / rho_r.
+LIQUID_DENSITY_ERROR = 0.1
+#: Smallest default monitor bound on the gas's |rho - rho_r| / rho_r (see
+#: :meth:`TwoPhaseApplication.default_gas_density_error`).
+GAS_DENSITY_ERROR = 1.0
 
 
 class TwoPhaseApplication(Application):
@@ -176,10 +181,14 @@ class TwoPhaseApplication(Application):
                            '%d x its reference speed, or the gas sound '
                            'speed if larger).' % SPEED_FACTOR)
         group.add_argument('--max-density-error', type=float, nargs=2,
-                           default=(0.1, 1.0), dest='max_density_error',
+                           default=None, dest='max_density_error',
                            metavar=('LIQUID', 'GAS'), help='Monitor: largest'
                            ' allowed |rho - rho_r| / rho_r per phase '
-                           '(default %(default)s).')
+                           '(default: %g for the liquid; for the gas the '
+                           'compression an impact at the scene\'s reference '
+                           'speed can cause, rho_l c_l U / (rho_g c_g^2), or '
+                           '%g if larger).' % (LIQUID_DENSITY_ERROR,
+                                               GAS_DENSITY_ERROR))
         group.add_argument('--paper', action='store_true', dest='paper',
                            help="The paper's resolution and end time (%s); "
                            "options given explicitly win." % (
@@ -209,8 +218,7 @@ class TwoPhaseApplication(Application):
                                 if ph in self.effects.phases}
             o = self.options
             from .monitors import check_settings
-            check_settings(o.max_speed, dict(zip(('liquid', 'gas'),
-                                                 o.max_density_error)),
+            check_settings(o.max_speed, self.max_density_error(),
                            o.monitor_every)
             self.scheme.configure(
                 effects=self.effects, phase_props=self.phase_props,
@@ -428,6 +436,38 @@ class TwoPhaseApplication(Application):
             lim = max(lim, self.phase_props['gas'].c)
         return lim
 
+    def default_gas_density_error(self):
+        """The monitor's gas bound without ``--max-density-error``.
+
+        An impact at speed U raises the pressure by at most the
+        water-hammer pressure rho_l c_l U.  The gas next to it, at the same
+        pressure, is compressed by (rho - rho_r) / rho_r = rho_l c_l U /
+        (rho_g c_g^2) under the equation of state of Eq. (3): 4.3 for the
+        drop impacts (c_l = 100, c_g = 300 m/s, U = 5 m/s).  A gas
+        compressed beyond that is diverging, not squeezed; below it the
+        compression can be physical (air trapped under a drop).  The
+        bound is never below ``GAS_DENSITY_ERROR`` (1.0).
+        """
+        pp = getattr(self, 'phase_props', {})
+        if 'liquid' not in pp or 'gas' not in pp:
+            return GAS_DENSITY_ERROR
+        liq, gas = pp['liquid'], pp['gas']
+        if not (gas.rho_ref > 0 and gas.c > 0):
+            return GAS_DENSITY_ERROR        # the scheme reports the bad value
+        p_impact = liq.rho_ref * liq.c * self.reference_speed()
+        return float(max(GAS_DENSITY_ERROR,
+                         p_impact / (gas.rho_ref * gas.c**2)))
+
+    def max_density_error(self):
+        """``{phase: bound}`` of the density monitor:
+        ``--max-density-error`` if given, else ``LIQUID_DENSITY_ERROR``
+        and :meth:`default_gas_density_error`."""
+        given = self.options.max_density_error
+        if given is not None:
+            return dict(zip(('liquid', 'gas'), given))
+        return dict(liquid=LIQUID_DENSITY_ERROR,
+                    gas=self.default_gas_density_error())
+
     def create_tools(self):
         tools = list(self.scheme.get_tools(self))
         o = self.options
@@ -436,7 +476,7 @@ class TwoPhaseApplication(Application):
             max_speed = o.max_speed
             if max_speed is None:
                 max_speed = self.default_max_speed()
-            tol = dict(zip(('liquid', 'gas'), o.max_density_error))
+            tol = self.max_density_error()
             tools.append(StabilityMonitor(
                 self, {ph: pp.rho_ref for ph, pp in self.phase_props.items()},
                 {ph: tol[ph] for ph in self.phase_props},

@@ -11,10 +11,10 @@ set the film depth, the domain height, the number of drops and which
 phases adapt; everything else is here.
 """
 import numpy as np
-from pysph.base.nnps import DomainManager
 
 from .adaptivity import Box
 from .app import TwoPhaseApplication
+from .domain import domain_manager
 from .layout import hydrostatic_density, lattice, phase_points
 from .scene import SceneEffects
 from .scheme import make_fluid, make_solid
@@ -183,9 +183,9 @@ class DropImpact(TwoPhaseApplication):
         return ((-np.inf, 0.0), (np.inf, self.height))
 
     def create_domain(self):
-        return DomainManager(xmin=0.0, xmax=self.width, ymin=-1.0,
-                             ymax=self.height, periodic_in_x=True,
-                             mirror_in_y=True)
+        return domain_manager(xmin=0.0, xmax=self.width, ymin=-1.0,
+                              ymax=self.height, periodic_in_x=True,
+                              mirror_in_y=True)
 
     # -- measured quantities -------------------------------------------
     def crown(self, arrays):

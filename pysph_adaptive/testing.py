@@ -6,9 +6,9 @@ around it (a tank), periodic sides, gravity.  It goes through the same
 :class:`~pysph_adaptive.app.TwoPhaseApplication` set-up as the scenes.
 """
 import numpy as np
-from pysph.base.nnps import DomainManager
 
 from .app import TwoPhaseApplication
+from .domain import domain_manager
 from .scene import SceneEffects
 from .scheme import make_fluid, make_solid
 
@@ -146,7 +146,7 @@ class BoxScene(TwoPhaseApplication):
 
     def create_domain(self):
         if self.options.periodic:
-            return DomainManager(xmin=0.0, xmax=self.width, ymin=0.0,
-                                 ymax=self.height, periodic_in_x=True,
-                                 periodic_in_y=True)
+            return domain_manager(xmin=0.0, xmax=self.width, ymin=0.0,
+                                  ymax=self.height, periodic_in_x=True,
+                                  periodic_in_y=True)
         return None

@@ -54,3 +54,29 @@ def test_bad_monitor_settings(run, tmp_path, capsys, args, word):
         run(BoxScene(fname='x'), tmp_path, *BOX, *args)
     assert exc.value.code == 2
     assert word in capsys.readouterr().err
+
+
+def _options(app, *args):
+    """Parse and check ``args`` as the app would, without running."""
+    app.args = [str(a) for a in args]
+    app._parse_command_line(force=True)
+    app._process_command_line()
+    return app
+
+
+def test_default_gas_bound_is_the_impact_compression():
+    """Without --max-density-error the gas may be compressed as much as the
+    water-hammer pressure rho_l c_l U0 compresses it (4.3 for the drop
+    impacts), never less than 1; the option overrides it."""
+    from drop_impact_wet import DropImpactWet
+    app = _options(DropImpactWet(fname='w'))
+    tol = app.max_density_error()
+    assert tol['liquid'] == 0.1
+    assert tol['gas'] == pytest.approx(1000 * 100 * 5 / (1.29 * 300**2))
+    slow = _options(DropImpactWet(fname='w'), '--U0', 0.5)
+    assert slow.max_density_error()['gas'] == 1.0
+    given = _options(DropImpactWet(fname='w'), '--max-density-error', 0.05,
+                     2)
+    assert given.max_density_error() == dict(liquid=0.05, gas=2.0)
+    assert _options(BoxScene(fname='b'), *BOX).max_density_error()[
+        'gas'] == pytest.approx(max(1.0, 1000 * 20 * 1.0 / (1.29 * 60**2)))
