@@ -48,6 +48,7 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import sys
 import tempfile
 import time
@@ -345,6 +346,12 @@ def main(argv=None):
                    'only and scale its wall time, steps and particle-steps '
                    'by tf / (time reached); no errors are computed.  For '
                    'the paper size, which does not finish on two cores.')
+    p.add_argument('--repeat', type=int, default=2,
+                   help='passes over all runs (default 2; the second in '
+                   'reverse order); the wall time of a run is its fastest '
+                   'pass')
+    p.add_argument('--keep-output', action='store_true',
+                   help='keep the runs\' PySPH output (default: deleted)')
     p.add_argument('--outputs', type=int, default=4,
                    help='number of compared times (default 4)')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
@@ -362,25 +369,48 @@ def main(argv=None):
         runs = [r for r in runs if r[0] in keep or r[0] == scene['reference']]
     results, snaps = [], {}
     refl = scene['reference']
-    for label, args in sorted(runs, key=lambda r: r[0] != refl):
-        # Output at common times: a fixed number of outputs by time.
-        out = os.path.join(work, label.replace(' ', '_').replace('=', ''))
-        print('accuracy_cost: running %s ...' % label, flush=True)
-        pfreq = 10 ** 9
-        if opts.max_steps:
-            extra = ['--max-steps', opts.max_steps]
-        else:
-            extra = ['--output-at-times', ','.join(
-                '%.10g' % (scene['tf'] * (k + 1) / opts.outputs)
-                for k in range(opts.outputs))]
-        rec, s = run_one(scene, label, args + extra, out, opts.openmp, pfreq)
-        if opts.max_steps:
-            extrapolate(rec, scene['tf'])
+    order = sorted(runs, key=lambda r: r[0] != refl)
+    recs = {}
+    for rep in range(opts.repeat):
+        # Later passes run in reverse order, so that a slow spell of the
+        # shared machine does not always fall on the same runs.
+        for label, args in (order if rep % 2 == 0 else order[::-1]):
+            out = os.path.join(work, '%s_%d' % (
+                label.replace(' ', '_').replace('=', ''), rep))
+            print('accuracy_cost: running %s (pass %d of %d) ...'
+                  % (label, rep + 1, opts.repeat), flush=True)
+            pfreq = 10 ** 9
+            if opts.max_steps:
+                extra = ['--max-steps', opts.max_steps]
+            else:    # output at common times
+                extra = ['--output-at-times', ','.join(
+                    '%.10g' % (scene['tf'] * (k + 1) / opts.outputs)
+                    for k in range(opts.outputs))]
+            rec, s = run_one(scene, label, args + extra, out, opts.openmp,
+                             pfreq)
+            if opts.max_steps:
+                extrapolate(rec, scene['tf'])
+            print('accuracy_cost: %s: %.1f s wall, %d steps, %.3g '
+                  'particle-steps' % (label, rec['wall_time'], rec['steps'],
+                                      rec['particle_steps']), flush=True)
+            if label not in recs:       # the first pass gives the results
+                recs[label] = rec
+                snaps[label] = s
+                rec['wall_times'] = []
+                rec['cpu_times'] = []
+            recs[label]['wall_times'].append(rec['wall_time'])
+            recs[label]['cpu_times'].append(rec['cpu_time'])
+    if opts.keep_output:
+        print('accuracy_cost: run output kept in', work)
+    else:
+        shutil.rmtree(work, ignore_errors=True)
+    # Wall time of a run: the fastest of its passes (the least disturbed
+    # by other work on the machine); every pass is recorded.
+    for label, _ in order:
+        rec = recs[label]
+        rec['wall_time'] = min(rec['wall_times'])
+        rec['cpu_time'] = min(rec['cpu_times'])
         results.append(rec)
-        snaps[label] = s
-        print('accuracy_cost: %s: %.1f s wall, %d steps, %.3g particle-steps'
-              % (label, rec['wall_time'], rec['steps'],
-                 rec['particle_steps']), flush=True)
     ref = next(r for r in results if r['label'] == refl)
     for r in results:
         if opts.max_steps:      # no common output times: no errors

@@ -10,8 +10,9 @@ sys.path.insert(0, os.path.join(ROOT, 'benchmarks'))
 
 def test_accuracy_cost_tiny(tmp_path):
     import accuracy_cost
-    result = accuracy_cost.main(['--scene', 'column', '--tiny', '--only', 'uniform L1,adaptive '
-                                 'Cr=1.2', '--results', str(tmp_path),
+    result = accuracy_cost.main(['--scene', 'column', '--tiny', '--only',
+                                 'uniform L1,adaptive Cr=1.2', '--repeat', '1',
+                                 '--results', str(tmp_path),
                                  '--plot-dir', str(tmp_path)])
     fname = tmp_path / 'accuracy_cost_column_tiny.json'
     saved = json.loads(fname.read_text())
@@ -51,6 +52,9 @@ def test_accuracy_cost_wet_tiny(tmp_path):
         assert len(r['measures']) == 5          # initial + 4 compared times
         assert abs(r['mass_drift_liquid']) < 1e-12
         assert abs(r['mass_drift_gas']) < 1e-12
+    for r in result['runs']:      # two passes, the faster one counts
+        assert len(r['wall_times']) == 2
+        assert r['wall_time'] == min(r['wall_times']) > 0
     ad = runs['adaptive Cr=1.2']
     assert ad['particle_steps'] < ref['particle_steps']
     assert 0 < ad['RN_gas']['mean'] < 1
