@@ -309,8 +309,54 @@ def split(props, idx, lam, dim, box=None, next_uid=0):
     return new
 
 
+def near_points(points, centres, radius, box):
+    """Mask of ``points`` (n, d) that may lie within ``radius`` of one of
+    ``centres`` (m, d): those in the 3^d block of cells (side >= radius,
+    periodic axes of ``box`` wrapped) around a centre's cell.  Every point
+    within ``radius`` of a centre is in the mask; vectorised, O(n + m)."""
+    points = np.asarray(points, float)
+    centres = np.asarray(centres, float)
+    n, dim = points.shape
+    if len(centres) == 0:
+        return np.zeros(n, bool)
+    ncell, lo = [], []
+    for a in range(dim):
+        if box is not None and box.periodic[a]:
+            length = box.hi[a] - box.lo[a]
+            lo.append(box.lo[a])
+        else:
+            lo.append(min(points[:, a].min(), centres[:, a].min()))
+            length = max(points[:, a].max(), centres[:, a].max()) - lo[a]
+        ncell.append(max(int(length // radius), 1) if length > 0 else 1)
+
+    def cells(q):
+        out = []
+        for a in range(dim):
+            if box is not None and box.periodic[a]:
+                length = box.hi[a] - box.lo[a]
+                k = np.floor((q[:, a] - lo[a]) / length * ncell[a])
+                out.append(np.mod(k, ncell[a]).astype(np.int64))
+            else:
+                k = np.floor((q[:, a] - lo[a]) / radius).astype(np.int64)
+                out.append(np.clip(k, 0, ncell[a] - 1))
+        return out
+    mark = np.zeros(ncell, bool)
+    cc = cells(centres)
+    for off in np.ndindex(*(3,) * dim):
+        idx = []
+        for a in range(dim):
+            k = cc[a] + off[a] - 1
+            if box is not None and box.periodic[a]:
+                k = np.mod(k, ncell[a])
+            else:
+                k = np.clip(k, 0, ncell[a] - 1)
+            idx.append(k)
+        mark[tuple(idx)] = True
+    return mark[tuple(cells(points))]
+
+
 def merge_pairs(points, h, uid, candidate, box):
-    """Race-free merge pairs among ``candidate`` particles.
+    r"""Race-free merge pairs among ``candidate`` particles.
 
     A pair is two candidates that are each other's nearest particle --
     among *all* particles of the phase, not only the candidates -- and
@@ -322,7 +368,29 @@ def merge_pairs(points, h, uid, candidate, box):
     candidates alone could put the merged particle on top of a
     non-candidate lying between them.  Returns ``(keep, drop)`` index
     arrays (into ``points``); ``keep`` has the lower ``uid``.
+
+    Only the particles near a candidate (:func:`near_points`, radius the
+    largest ``2h`` of the candidates) enter the search tree: a nearer
+    particle than that radius lies among them, and a farther one cannot
+    form a pair.  The pairs are the same as with a tree over all the
+    particles (``tests/test_adaptivity.py``), at a cost that scales with
+    the candidates, since the tool looks for pairs at every step.
     """
+    cand = np.flatnonzero(candidate)
+    e = np.zeros(0, dtype=int)
+    if len(cand) < 2:
+        return e, e
+    points = np.asarray(points, float)
+    hh = np.asarray(h, float)
+    near = near_points(points, points[cand], 2.0 * hh[cand].max(), box)
+    sub = np.flatnonzero(near)                 # contains every candidate
+    keep, drop = _merge_pairs_all(points[sub], hh[sub], np.asarray(uid)[sub],
+                                  np.asarray(candidate, bool)[sub], box)
+    return sub[keep], sub[drop]
+
+
+def _merge_pairs_all(points, h, uid, candidate, box):
+    """:func:`merge_pairs` with a search tree over all ``points``."""
     cand = np.flatnonzero(candidate)
     e = np.zeros(0, dtype=int)
     if len(cand) < 2:
@@ -528,8 +596,8 @@ class AdaptiveResolution(Tool):
 
     @staticmethod
     def _drop_ghosts(pa):
-        from pysph.base.particle_array import get_ghost_tag
-        pa.remove_tagged_particles(get_ghost_tag())
+        from .domain import remove_trailing_ghosts
+        remove_trailing_ghosts(pa)
 
     def update_bands(self):
         """Refresh ``ds_ref`` of every fluid particle (Eq. 19)."""

@@ -340,3 +340,31 @@ def test_adaptive_lattice_starts_in_band_and_fills_the_region():
     assert np.sum(ds**2) == pytest.approx(0.99, rel=0.03)
     assert ds.min() == pytest.approx(0.01) and ds.max() == pytest.approx(
         0.04, rel=0.01)
+
+
+@pytest.mark.parametrize('periodic', [(False, False), (True, False),
+                                      (True, True)])
+def test_merge_pairs_near_candidates_equal_a_full_search(periodic):
+    """The pair search restricted to particles near the candidates finds
+    exactly the pairs of a search tree over all particles."""
+    from pysph_adaptive.adaptivity import _merge_pairs_all, near_points
+    rng = np.random.default_rng(7)
+    box = Box(2, lo=(0, 0), hi=(1, 0.5), periodic=periodic)
+    for trial in range(20):
+        n = 600
+        pts = rng.uniform(0, 1, (n, 2)) * [1, 0.5]
+        h = rng.uniform(0.01, 0.03, n)
+        cand = rng.uniform(size=n) < rng.uniform(0.01, 0.3)
+        uid = rng.permutation(n)
+        k1, d1 = merge_pairs(pts, h, uid, cand, box)
+        k0, d0 = _merge_pairs_all(pts, h, uid, cand, box)
+        assert np.array_equal(np.sort(k1), np.sort(k0))
+        assert np.array_equal(d1[np.argsort(k1)], d0[np.argsort(k0)])
+        # every point within the radius of a candidate is kept
+        c = np.flatnonzero(cand)
+        mask = near_points(pts, pts[c], 0.06, box)
+        sep = box.minimum_image((pts[:, None, :] - pts[None, c, :]).reshape(
+            -1, 2)).reshape(n, len(c), 2)
+        close = (np.hypot(sep[..., 0], sep[..., 1]) < 0.06).any(axis=1)
+        assert np.all(mask[close])
+        assert mask.sum() < n or len(c) > 50
