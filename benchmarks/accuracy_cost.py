@@ -86,6 +86,10 @@ class ParticleStepCounter(Tool):
         self.cpu = time.process_time() - self.cpu0
 
 
+#: Steps between the adaptivity tool's records of R_N (the R_N(t) curves).
+RN_EVERY = 100
+
+
 # -- scene definitions ---------------------------------------------------------
 def column_scene(size):
     from pysph_adaptive.testing import BoxScene
@@ -157,6 +161,9 @@ def run_one(scene, label, args, out, openmp, pfreq):
         c = ParticleStepCounter([pa for pa in app.particles
                                  if pa.name in ('liquid', 'gas')])
         counter['tool'] = c
+        for t in tools:         # R_N(t) every RN_EVERY steps (Fig. 11)
+            if hasattr(t, 'record_every'):
+                t.record_every = RN_EVERY
         return list(tools) + [c]
     app.create_tools = create_tools
     common = [str(a) for a in scene['base'] + args]
