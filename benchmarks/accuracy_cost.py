@@ -353,10 +353,10 @@ def main(argv=None):
                    'only and scale its wall time, steps and particle-steps '
                    'by tf / (time reached); no errors are computed.  For '
                    'the paper size, which does not finish on two cores.')
-    p.add_argument('--repeat', type=int, default=2,
-                   help='passes over all runs (default 2; the second in '
-                   'reverse order); the wall time of a run is its fastest '
-                   'pass')
+    p.add_argument('--repeat', type=int, default=1,
+                   help='passes over all runs (default 1, so that the quick '
+                   'wet film takes under 30 min; later passes alternate the '
+                   'order); the wall time of a run is its fastest pass')
     p.add_argument('--keep-output', action='store_true',
                    help='keep the runs\' PySPH output (default: deleted)')
     p.add_argument('--outputs', type=int, default=4,

@@ -11,7 +11,7 @@ sys.path.insert(0, os.path.join(ROOT, 'benchmarks'))
 def test_accuracy_cost_tiny(tmp_path):
     import accuracy_cost
     result = accuracy_cost.main(['--scene', 'column', '--tiny', '--only',
-                                 'uniform L1,adaptive Cr=1.2', '--repeat', '1',
+                                 'uniform L1,adaptive Cr=1.2',
                                  '--results', str(tmp_path),
                                  '--plot-dir', str(tmp_path)])
     fname = tmp_path / 'accuracy_cost_column_tiny.json'
@@ -37,7 +37,8 @@ def test_accuracy_cost_wet_tiny(tmp_path):
     """The default scene (wet film, reduced domain, reference Level 2)."""
     import accuracy_cost
     result = accuracy_cost.main(['--tiny', '--only', 'uniform L0,adaptive '
-                                 'Cr=1.2', '--results', str(tmp_path),
+                                 'Cr=1.2', '--repeat', '2',
+                                 '--results', str(tmp_path),
                                  '--plot-dir', str(tmp_path)])
     assert result['scene'] == 'wet' and result['reference'] == 'uniform L2'
     runs = {r['label']: r for r in result['runs']}
