@@ -442,7 +442,7 @@ class TwoPhaseApplication(Application):
         An impact at speed U raises the pressure by at most the
         water-hammer pressure rho_l c_l U.  The gas next to it, at the same
         pressure, is compressed by (rho - rho_r) / rho_r = rho_l c_l U /
-        (rho_g c_g^2) under the equation of state of Eq. (3): 4.3 for the
+        (rho_g c_g^2) under the equation of state, Eq. (16): 4.3 for the
         drop impacts (c_l = 100, c_g = 300 m/s, U = 5 m/s).  A gas
         compressed beyond that is diverging, not squeezed; below it the
         compression can be physical (air trapped under a drop).  The
