@@ -40,6 +40,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 from pysph.solver.tools import Tool
 
+from .domain import remove_trailing_ghosts
 from .scene import _check
 
 
@@ -319,39 +320,32 @@ def near_points(points, centres, radius, box):
     n, dim = points.shape
     if len(centres) == 0:
         return np.zeros(n, bool)
-    ncell, lo = [], []
+    periodic = [box is not None and bool(box.periodic[a])
+                for a in range(dim)]
+    lo, side, ncell = [], [], []
     for a in range(dim):
-        if box is not None and box.periodic[a]:
-            length = box.hi[a] - box.lo[a]
+        if periodic[a]:
             lo.append(box.lo[a])
+            length = box.hi[a] - box.lo[a]
         else:
             lo.append(min(points[:, a].min(), centres[:, a].min()))
             length = max(points[:, a].max(), centres[:, a].max()) - lo[a]
-        ncell.append(max(int(length // radius), 1) if length > 0 else 1)
+        ncell.append(max(int(length // radius), 1))
+        # periodic: ncell cells of side length/ncell >= radius tile the
+        # box; otherwise cells of side radius, the last one open-ended
+        side.append(length / ncell[a] if periodic[a] else radius)
+
+    def wrap(k, a):
+        return np.mod(k, ncell[a]) if periodic[a] else np.clip(
+            k, 0, ncell[a] - 1)
 
     def cells(q):
-        out = []
-        for a in range(dim):
-            if box is not None and box.periodic[a]:
-                length = box.hi[a] - box.lo[a]
-                k = np.floor((q[:, a] - lo[a]) / length * ncell[a])
-                out.append(np.mod(k, ncell[a]).astype(np.int64))
-            else:
-                k = np.floor((q[:, a] - lo[a]) / radius).astype(np.int64)
-                out.append(np.clip(k, 0, ncell[a] - 1))
-        return out
+        return [wrap(np.floor((q[:, a] - lo[a]) / side[a]).astype(np.int64),
+                     a) for a in range(dim)]
     mark = np.zeros(ncell, bool)
     cc = cells(centres)
     for off in np.ndindex(*(3,) * dim):
-        idx = []
-        for a in range(dim):
-            k = cc[a] + off[a] - 1
-            if box is not None and box.periodic[a]:
-                k = np.mod(k, ncell[a])
-            else:
-                k = np.clip(k, 0, ncell[a] - 1)
-            idx.append(k)
-        mark[tuple(idx)] = True
+        mark[tuple(wrap(cc[a] + off[a] - 1, a) for a in range(dim))] = True
     return mark[tuple(cells(points))]
 
 
@@ -596,7 +590,6 @@ class AdaptiveResolution(Tool):
 
     @staticmethod
     def _drop_ghosts(pa):
-        from .domain import remove_trailing_ghosts
         remove_trailing_ghosts(pa)
 
     def update_bands(self):

@@ -8,7 +8,7 @@ about 85 ns per ghost per property.  With the package's 42 fluid
 properties and the wet film's periodic sides and mirror top (a third of the
 gas particles have a ghost), that was 4.8 ms per update at 3,200 fluid
 particles, as long as the whole evaluation of the equations
-(``benchmarks/accuracy_cost.py``, docs/accuracy_cost.md).
+(measured in docs/benchmarks.md).
 
 The ghosts are always the last particles of an array: PySPH appends them
 after the real ones, and every insertion or removal of ours aligns the
