@@ -110,9 +110,15 @@ def test_quick_scene_stays_stable(run, tmp_path, scene, variant):
     """Each scene's quick default with each adaptive number and the
     aggressive ends of gamma_s, gamma_m and lambda: no monitor fires,
     mass per phase exact, density error inside the monitor's bounds."""
+    _run_and_check(run, tmp_path, scene, variant)
+
+
+def _run_and_check(run, tmp_path, scene, variant, *more):
     module, cls, which = scene
     app = getattr(importlib.import_module(module), cls)(fname=module)
-    run(app, tmp_path, '--openmp', *_cr_args(which, variant[1]))
+    run(app, tmp_path, '--openmp', *_cr_args(which, variant[1]), *more)
+    # The run's extremes, events and wall time, for docs/stability.md.
+    (tmp_path / 'summary.json').write_text(json.dumps(app.summary, indent=1))
     mon = app.stability_monitor()
     assert mon.extremes['liquid']['max_density_error'] < 0.1
     files = get_files(str(tmp_path), module)
@@ -120,3 +126,21 @@ def test_quick_scene_stays_stable(run, tmp_path, scene, variant):
     for ph in FLUIDS:
         m0 = first[ph].get('m').sum()
         assert abs(last[ph].get('m').sum() - m0) <= 1e-12 * m0
+
+
+DROP_SCENES = QUICK_SCENES[:3]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize('variant', VARIANTS, ids=[v[0] for v in VARIANTS])
+@pytest.mark.parametrize('scene', DROP_SCENES, ids=[s[0] for s in
+                                                     DROP_SCENES])
+def test_drop_to_paper_end_time(run, tmp_path, scene, variant):
+    """The drop scenes at quick size to the paper's end time (wet film and
+    pool 2 ms, dry wall 1.5 ms): the crown, the spreading lamella and the
+    splash, with each adaptive number and the aggressive parameter ends.
+    15-50 min per run on 2 cores (docs/stability.md)."""
+    module, cls, _ = scene
+    final_time = getattr(importlib.import_module(module), cls).paper[
+        'final_time']
+    _run_and_check(run, tmp_path, scene, variant, '--tf', final_time)
