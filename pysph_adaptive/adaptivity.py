@@ -456,7 +456,7 @@ def merge(props, keep, drop, dim, box=None):
 # Initial adaptive lattice
 # ---------------------------------------------------------------------------
 def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
-                     min_gap=0.6):
+                     min_gap=0.6, fill_gap=0.75):
     """Initial points of an adaptive phase, already at their band spacing.
 
     For each band spacing ``ds_k``, finest first, a cell-centred lattice of
@@ -466,8 +466,23 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
     two spacings away from the points already placed by finer bands (two
     lattices meeting at a band edge could otherwise put particles almost
     on top of each other, and the repulsion of Eq. (15) would then blow
-    them apart).  Returns ``(points, spacing)``; masses are then
-    :math:`\rho_r \Delta s^d`, so no particle starts out of band.
+    them apart).
+
+    Band membership is decided point by point, so where two bands meet
+    the finer lattice can stop a little before the edge and the coarser
+    one start a little after it, leaving a hole up to a spacing wide (a
+    whole row missing across the cylinder tank at C_r = 1.1).  So band
+    ``k`` also fills holes in the finer bands' region: one of its points
+    that lies in a finer band is kept if it is at least ``fill_gap``
+    times the mean spacing away from every placed point.  In a complete
+    lattice of spacing ``s`` every point is within :math:`s/\sqrt 2
+    \approx 0.71 s` of a lattice point, so ``fill_gap = 0.75`` adds
+    nothing where the finer lattice has no hole.  Such a point starts a
+    little coarse for its band; the tool splits it if its mass ratio
+    exceeds gamma_s.
+
+    Returns ``(points, spacing)``; masses are then
+    :math:`\rho_r \Delta s^d`.
     """
     lo = np.asarray(lo, float)[:dim]
     hi = np.asarray(hi, float)[:dim]
@@ -482,14 +497,18 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
         if not len(grid):
             continue
         d = interface_distance(grid, interface_points, box)
-        grid = grid[band_index(d, spec) == k]
+        band = band_index(d, spec)
+        grid, own = grid[band <= k], band[band <= k] == k
         ds_k = float(np.prod(step)) ** (1.0 / dim)
         placed = np.concatenate(pts_all) if pts_all else np.zeros((0, dim))
         if len(placed) and len(grid):
             (g, q), boxsize = box.trees_coords(grid, placed)
             gap, nearest = cKDTree(q, boxsize=boxsize).query(g, k=1)
-            ds_near = np.concatenate(ds_all)[nearest]
-            grid = grid[gap >= min_gap * 0.5 * (ds_k + ds_near)]
+            mean = 0.5 * (ds_k + np.concatenate(ds_all)[nearest])
+            grid = grid[np.where(own, gap >= min_gap * mean,
+                                 gap >= fill_gap * mean)]
+        else:
+            grid = grid[own]
         pts_all.append(grid)
         ds_all.append(np.full(len(grid), ds_k))
     if not pts_all:

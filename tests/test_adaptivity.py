@@ -2,6 +2,7 @@
 (Eq. 20), split (Eq. 21), merge (Eq. 22), parameter validation."""
 import numpy as np
 import pytest
+from scipy.spatial import cKDTree
 
 from pysph_adaptive.adaptivity import (
     AdaptivePhase, Box, adaptive_lattice, band_index, band_spacings,
@@ -368,3 +369,39 @@ def test_merge_pairs_near_candidates_equal_a_full_search(periodic):
         close = (np.hypot(sep[..., 0], sep[..., 1]) < 0.06).any(axis=1)
         assert np.all(mask[close])
         assert mask.sum() < n or len(c) > 50
+
+
+def _volume_sum(pts, ds, probes):
+    """Shepard volume sum sum_j ds_j^2 W(|r - r_j|, 1.5 ds_j) (cubic
+    spline) at ``probes``: 1 in a complete lattice, less in a hole."""
+    from scipy.sparse import coo_matrix
+    h = 1.5 * ds
+    d = cKDTree(probes).sparse_distance_matrix(cKDTree(pts), 2 * h.max(),
+                                               output_type='coo_matrix')
+    q = d.data / h[d.col]
+    w = 10 / (7 * np.pi * h[d.col]**2) * np.where(
+        q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, 0.25 * np.clip(2 - q, 0, None)**3)
+    s = coo_matrix((ds[d.col]**2 * w, (d.row, d.col)),
+                   shape=(len(probes), len(pts)))
+    return np.asarray(s.sum(axis=1)).ravel()
+
+
+@pytest.mark.parametrize('cr, offset', [(1.05, 0.0025), (1.1, 0.001),
+                                        (1.2, 0.0025)])
+def test_adaptive_lattice_leaves_no_hole_at_band_edges(cr, offset):
+    """A flat interface, 5 -> 20 mm (the cylinder tank's liquid).  Band
+    membership decided point by point used to leave holes where bands
+    meet (a whole row missing at C_r = 1.1: volume sum 0.595; 0.591 at
+    C_r = 1.05); holes are now filled by the coarser band."""
+    spec = AdaptivePhase(ds_min=0.005, ds_max=0.02, cr=cr)
+    box = Box(2, lo=(0, 0), hi=(1, 0.8))
+    gas = np.column_stack([np.arange(0.0025, 1, 0.005),
+                           np.full(200, 0.5 + offset)])
+    pts, ds = adaptive_lattice((0, 0), (1, 0.8), lambda q: q[:, 1] < 0.5,
+                               gas, spec, box)
+    probes = np.mgrid[0.3:0.7:81j, 0.1:0.48:153j].reshape(2, -1).T
+    s = _volume_sum(pts, ds, probes)
+    assert s.min() > 0.68, s.min()
+    # and no particle lands on another one
+    pair = cKDTree(pts).query(pts, k=2)
+    assert np.all(pair[0][:, 1] >= 0.6 * ds.min())
