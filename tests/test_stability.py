@@ -87,8 +87,12 @@ QUICK_SCENES = [
 VARIANTS = [
     ('cr1.05', ['1.05']), ('cr1.1', ['1.1']), ('cr1.2', ['1.2']),
     ('gamma-limits', ['1.2', '--gamma-s', '1.3', '--gamma-m', '0.6']),
-    ('lambda0.5', ['1.2', '--split-lambda', '0.5']),
-    ('lambda0.7', ['1.2', '--split-lambda', '0.7']),
+    # lambda only acts when a particle splits.  At C_r = 1.2 a particle
+    # must cross two band edges before its mass ratio (1.2^4 = 2.07)
+    # exceeds gamma_s = 1.5, and the dry-wall and pool runs at 1.2 had no
+    # split at all, so the lambda rows run at C_r = 1.1, where they split.
+    ('lambda0.5', ['1.1', '--split-lambda', '0.5']),
+    ('lambda0.7', ['1.1', '--split-lambda', '0.7']),
 ]
 
 
