@@ -17,7 +17,7 @@ of the accuracy-cost benchmark's quick size (8 x 4 mm, Level 2 = 0.05 mm):
   h_max / h_min), everything else unchanged;
 * ``adaptive, <nnps>``: the adaptive C_r = 1.2 run (Level 2 -> 0) with each
   of PySPH's searches given by ``--nnps`` (default ``ll sfc tree
-  comp_tree``; ``strat_hash`` and ``esh`` were 40 x and 2.8 x slower
+  comp_tree``; ``strat_hash`` and ``esh`` were about 50 x and 2.8 x slower
   than ``ll`` here, so they are left out by default).
 
 Each case runs ``--repeat`` times (later passes in reverse order); the
