@@ -60,3 +60,43 @@ def test_accuracy_cost_wet_tiny(tmp_path):
     assert ad['particle_steps'] < ref['particle_steps']
     assert 0 < ad['RN_gas']['mean'] < 1
     assert (tmp_path / 'accuracy_cost_wet_tiny.json').exists()
+
+
+def test_nnps_cost_tiny(tmp_path):
+    """The neighbour-search benchmark on 3 steps: every case runs, and the
+    enlarged cells are really used (and put back afterwards)."""
+    import nnps_cost
+    from pysph_adaptive.domain import FastGhostDomainManager
+    update = FastGhostDomainManager.update
+    nnps_cost.main(['--steps', '3', '--repeat', '1', '--nnps', 'll',
+                    'tree', '--results', str(tmp_path)])
+    assert FastGhostDomainManager.update is update
+    saved = json.loads((tmp_path / 'nnps_cost_serial.json').read_text())
+    rows = {r['case']: r for r in saved['rows']}
+    assert set(rows) == {'uniform', 'uniform, cells x 4', 'adaptive, ll',
+                         'adaptive, tree'}
+    assert rows['uniform']['fluid_particles'] == \
+        rows['uniform, cells x 4']['fluid_particles']
+    assert rows['adaptive, ll']['fluid_particles'] < \
+        rows['uniform']['fluid_particles']
+    for r in saved['rows']:
+        assert r['wall_time'] > 0
+
+
+def test_scaled_cells_enlarges_the_search_cells():
+    import nnps_cost
+    from pysph.base.nnps import LinkedListNNPS
+    from pysph.base.utils import get_particle_array
+    from pysph_adaptive.domain import domain_manager
+    pa = get_particle_array(name='f', x=[0.1, 0.2, 0.5], y=[0.1, 0.1, 0.2],
+                            h=[0.05, 0.05, 0.05])
+    dm = domain_manager(xmin=0.0, xmax=1.0, periodic_in_x=True)
+    nnps = LinkedListNNPS(dim=2, particles=[pa], radius_scale=2.0, domain=dm)
+    nnps.update_domain()
+    stock = dm.manager.cell_size
+    assert stock == 0.1
+    with nnps_cost.scaled_cells(4.0):
+        nnps.update_domain()
+        assert dm.manager.cell_size == 4 * stock
+    nnps.update_domain()
+    assert dm.manager.cell_size == stock
