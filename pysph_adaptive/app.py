@@ -603,6 +603,17 @@ class TwoPhaseApplication(Application):
             raise
         self.post_process(self.info_filename)
 
+    def solve(self):
+        """PySPH's solve; an error raised inside a time step becomes a
+        clean monitor stop (last good state, report, exit status 3)."""
+        try:
+            super(TwoPhaseApplication, self).solve()
+        except Exception as exc:
+            mon = self.stability_monitor()
+            if mon is None:
+                raise
+            mon.stop_on_error(self.solver, exc)
+
     def run(self, argv=None):
         t0 = time.perf_counter()
         super(TwoPhaseApplication, self).run(argv)

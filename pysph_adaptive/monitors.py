@@ -15,6 +15,11 @@ scene).  Every ``every`` steps (default: each output step) it checks
 * the particle count per phase within ``count_bounds`` times its
   initial count.
 
+At every other step it checks the velocities alone (finite and below
+``max_speed``; :meth:`StabilityMonitor.quick_check`), and a time step
+that raises an error is stopped the same way
+(:meth:`StabilityMonitor.stop_on_error`, called by the application).
+
 When a check passes it keeps a copy of the particles (the last good
 state).  On a violation it writes that state as an ordinary PySPH output
 file ``<fname>_last_good_<step>.hdf5`` (or ``.npz``), a JSON report
@@ -245,19 +250,52 @@ class StabilityMonitor(Tool):
         report['extremes'] = self.extremes
         with open(os.path.join(out, 'stability_report.json'), 'w') as fp:
             json.dump(report, fp, indent=2)
-        msg = ('pysph_adaptive: run stopped at step %d, t = %.4g s: %s in %r '
-               '(%d particles, e.g. uid %s at %s); last good state: %s; '
-               'report: stability_report.json'
-               % (report['step'], report['t'], report['check'],
-                  report['array'], report['count'], report['uid'][:3],
-                  np.round(report['positions'][:1], 6).tolist(),
+        where = ''
+        if report['array']:
+            where = (' in %r (%d particles, e.g. uid %s at %s)'
+                     % (report['array'], report['count'], report['uid'][:3],
+                        np.round(report['positions'][:1], 6).tolist()))
+        msg = ('pysph_adaptive: run stopped at step %d, t = %.4g s: %s%s; '
+               'last good state: %s; report: stability_report.json'
+               % (report['step'], report['t'], report['check'], where,
                   fname or 'none'))
         print(msg)
         raise StabilityViolation(msg, report)
 
+    def quick_check(self):
+        """The every-step guard: non-finite or too fast velocities only
+        (vectorised, about 1 % of a step).  A run can diverge within the
+        steps between two full checks -- the cylinder with p_r = 5e4 Pa
+        went from 79 m/s at step 500 to a crash of the neighbour search
+        before step 1000 -- and this stops it at the step it happens."""
+        for pa in self.fluids:
+            if not pa.get_number_of_particles(real=True):
+                continue
+            speed = np.sqrt(pa.u**2 + pa.v**2 + pa.w**2)
+            bad = np.flatnonzero(~(speed <= self.max_speed))  # NaN too
+            if len(bad):
+                self._extreme(pa.name, 'max_speed', np.nanmax(speed)
+                              if np.isfinite(speed).any() else np.inf)
+                return self._report('speed %.3g m/s > %.3g m/s'
+                                    % (np.max(speed), self.max_speed), pa,
+                                    bad)
+        return None
+
+    def stop_on_error(self, solver, exc):
+        """Stop cleanly when the time step itself raised (e.g. PySPH's
+        neighbour search giving up on particles that flew far away): the
+        last good state and a report are written as for a failed check."""
+        report = dict(check='the time step failed: %s: %s'
+                      % (type(exc).__name__, str(exc).strip()[:200]),
+                      array='', count=0, uid=[], positions=[])
+        self._stop(solver, report)
+
     def post_step(self, solver):
         every = self.every or getattr(solver, 'pfreq', 100)
         if (solver.count + 1) % every:
+            report = self.quick_check()
+            if report is not None:
+                self._stop(solver, report)
             return
         report = self.check()
         if report is not None:

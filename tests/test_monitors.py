@@ -5,6 +5,7 @@ import os
 
 import numpy as np
 import pytest
+from pysph.solver.tools import Tool
 from pysph.solver.utils import get_files, load
 
 from pysph_adaptive.monitors import EXIT_STATUS
@@ -80,3 +81,47 @@ def test_default_gas_bound_is_the_impact_compression():
     assert given.max_density_error() == dict(liquid=0.05, gas=2.0)
     assert _options(BoxScene(fname='b'), *BOX).max_density_error()[
         'gas'] == pytest.approx(max(1.0, 1000 * 20 * 1.0 / (1.29 * 60**2)))
+
+
+def test_divergence_between_full_checks_is_stopped_at_once(run, tmp_path):
+    """The velocity guard runs every step: a speed bound below the shaking
+    speed stops the run at its first step, though the full checks would
+    only come at step 1000."""
+    with pytest.raises(SystemExit) as exc:
+        run(BoxScene(fname='fast'), tmp_path, *BOX, '--max-steps', 50,
+            '--monitor-every', 1000, '--max-speed', 0.01)
+    assert exc.value.code == EXIT_STATUS
+    rep = json.load(open(os.path.join(str(tmp_path),
+                                      'stability_report.json')))
+    assert rep['check'].startswith('speed') and rep['step'] == 1
+    assert rep['last_good']['count'] == 0
+
+
+class _FailingStep(Tool):
+    """A post-step tool that raises like a diverged neighbour search."""
+
+    def __init__(self, at):
+        self.at = at
+
+    def post_step(self, solver):
+        if solver.count + 1 == self.at:
+            raise RuntimeError('ERROR: LinkedListNNPS requires too many '
+                               'cells (287910579).')
+
+
+def test_an_error_inside_a_step_stops_cleanly(run, tmp_path, capsys):
+    class Failing(BoxScene):
+        def create_tools(self):
+            return super(Failing, self).create_tools() + [_FailingStep(25)]
+    with pytest.raises(SystemExit) as exc:
+        run(Failing(fname='crash'), tmp_path, *BOX, '--max-steps', 50,
+            '--monitor-every', 10, '--pfreq', 10)
+    assert exc.value.code == EXIT_STATUS
+    rep = json.load(open(os.path.join(str(tmp_path),
+                                      'stability_report.json')))
+    assert 'RuntimeError' in rep['check'] and 'too many cells' in rep['check']
+    assert rep['step'] == 25 and rep['last_good']['count'] == 20
+    data = load(os.path.join(str(tmp_path), rep['last_good']['file'] +
+                             '.hdf5'))
+    assert np.all(np.isfinite(data['arrays']['liquid'].get('x')))
+    assert 'the time step failed' in capsys.readouterr().out
