@@ -264,7 +264,8 @@ class StabilityMonitor(Tool):
 
     def quick_check(self):
         """The every-step guard: non-finite or too fast velocities only
-        (vectorised, about 1 % of a step).  A run can diverge within the
+        (vectorised: 0.3 ms at 37,400 fluid particles, against about 0.1 s
+        for their time step).  A run can diverge within the
         steps between two full checks -- the cylinder with p_r = 5e4 Pa
         went from 79 m/s at step 500 to a crash of the neighbour search
         before step 1000 -- and this stops it at the step it happens."""
@@ -274,11 +275,13 @@ class StabilityMonitor(Tool):
             speed = np.sqrt(pa.u**2 + pa.v**2 + pa.w**2)
             bad = np.flatnonzero(~(speed <= self.max_speed))  # NaN too
             if len(bad):
-                self._extreme(pa.name, 'max_speed', np.nanmax(speed)
-                              if np.isfinite(speed).any() else np.inf)
+                finite = np.isfinite(speed)
+                if not finite.all():
+                    return self._report('non-finite velocity', pa,
+                                        np.flatnonzero(~finite))
+                self._extreme(pa.name, 'max_speed', speed.max())
                 return self._report('speed %.3g m/s > %.3g m/s'
-                                    % (np.max(speed), self.max_speed), pa,
-                                    bad)
+                                    % (speed.max(), self.max_speed), pa, bad)
         return None
 
     def stop_on_error(self, solver, exc):
