@@ -155,10 +155,9 @@ class StabilityMonitor(Tool):
                                                        name]), pa, bad)
             speed = np.sqrt(pa.u**2 + pa.v**2 + pa.w**2)
             self._extreme(name, 'max_speed', speed.max() if n else 0)
-            bad = np.flatnonzero(speed > self.max_speed)
-            if len(bad):
-                return self._report('speed %.3g m/s > %.3g m/s'
-                                    % (speed.max(), self.max_speed), pa, bad)
+            report = self._speed_report(pa, speed)
+            if report is not None:
+                return report
             if self.bounds is not None:
                 pos = self._pos(pa)
                 lo = np.asarray(self.bounds[0], float)[:self.dim] - self.margin
@@ -273,16 +272,24 @@ class StabilityMonitor(Tool):
             if not pa.get_number_of_particles(real=True):
                 continue
             speed = np.sqrt(pa.u**2 + pa.v**2 + pa.w**2)
-            bad = np.flatnonzero(~(speed <= self.max_speed))  # NaN too
-            if len(bad):
-                finite = np.isfinite(speed)
-                if not finite.all():
-                    return self._report('non-finite velocity', pa,
-                                        np.flatnonzero(~finite))
-                self._extreme(pa.name, 'max_speed', speed.max())
-                return self._report('speed %.3g m/s > %.3g m/s'
-                                    % (speed.max(), self.max_speed), pa, bad)
+            if np.all(speed <= self.max_speed):       # False for NaN too
+                continue
+            finite = np.isfinite(speed)
+            if not finite.all():
+                return self._report('non-finite velocity', pa,
+                                    np.flatnonzero(~finite))
+            self._extreme(pa.name, 'max_speed', speed.max())
+            return self._speed_report(pa, speed)
         return None
+
+    def _speed_report(self, pa, speed):
+        """The report for particles of ``pa`` faster than ``max_speed``,
+        or ``None``."""
+        bad = np.flatnonzero(speed > self.max_speed)
+        if not len(bad):
+            return None
+        return self._report('speed %.3g m/s > %.3g m/s'
+                            % (speed.max(), self.max_speed), pa, bad)
 
     def stop_on_error(self, solver, exc):
         """Stop cleanly when the time step itself raised (e.g. PySPH's

@@ -368,7 +368,10 @@ def test_merge_pairs_near_candidates_equal_a_full_search(periodic):
             -1, 2)).reshape(n, len(c), 2)
         close = (np.hypot(sep[..., 0], sep[..., 1]) < 0.06).any(axis=1)
         assert np.all(mask[close])
-        assert mask.sum() < n or len(c) > 50
+    # and the mask does leave out far particles: one centre marks its 3 x 3
+    # cells, about 9 (0.06)^2 / 0.5 = 6.5 % of the box
+    mask = near_points(pts, pts[:1], 0.06, box)
+    assert 0 < mask.sum() < 0.15 * n
 
 
 def _volume_sum(pts, ds, probes):

@@ -11,6 +11,11 @@ from pysph.solver.utils import get_files, load
 from pysph_adaptive.monitors import EXIT_STATUS
 from pysph_adaptive.testing import BoxScene
 
+def _stability_report(out):
+    with open(os.path.join(str(out), 'stability_report.json')) as fp:
+        return json.load(fp)
+
+
 BOX = ['--periodic', '--nx', 12, '--ny', 12, '--dx', 1e-3, '--shake', 0.05,
        '--c-liquid', 20, '--c-gas', 60, '--p-ref', 200]
 
@@ -31,8 +36,7 @@ def test_violation_stops_with_report_and_last_good_state(run, tmp_path):
             '--monitor-every', 5, '--max-density-error', 1e-6, 1e-6,
             '--pfreq', 5)
     assert exc.value.code == EXIT_STATUS
-    rep = json.load(open(os.path.join(str(tmp_path),
-                                      'stability_report.json')))
+    rep = _stability_report(tmp_path)
     assert rep['check'].startswith('density error')
     assert rep['step'] == 5 and rep['count'] > 0
     assert len(rep['positions'][0]) == 2
@@ -91,8 +95,7 @@ def test_divergence_between_full_checks_is_stopped_at_once(run, tmp_path):
         run(BoxScene(fname='fast'), tmp_path, *BOX, '--max-steps', 50,
             '--monitor-every', 1000, '--max-speed', 0.01)
     assert exc.value.code == EXIT_STATUS
-    rep = json.load(open(os.path.join(str(tmp_path),
-                                      'stability_report.json')))
+    rep = _stability_report(tmp_path)
     assert rep['check'].startswith('speed') and rep['step'] == 1
     assert rep['last_good']['count'] == 0
 
@@ -117,8 +120,7 @@ def test_an_error_inside_a_step_stops_cleanly(run, tmp_path, capsys):
         run(Failing(fname='crash'), tmp_path, *BOX, '--max-steps', 50,
             '--monitor-every', 10, '--pfreq', 10)
     assert exc.value.code == EXIT_STATUS
-    rep = json.load(open(os.path.join(str(tmp_path),
-                                      'stability_report.json')))
+    rep = _stability_report(tmp_path)
     assert 'RuntimeError' in rep['check'] and 'too many cells' in rep['check']
     assert rep['step'] == 25 and rep['last_good']['count'] == 20
     data = load(os.path.join(str(tmp_path), rep['last_good']['file'] +
