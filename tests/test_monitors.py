@@ -11,6 +11,7 @@ from pysph.solver.utils import get_files, load
 from pysph_adaptive.monitors import EXIT_STATUS
 from pysph_adaptive.testing import BoxScene
 
+
 def _stability_report(out):
     with open(os.path.join(str(out), 'stability_report.json')) as fp:
         return json.load(fp)
