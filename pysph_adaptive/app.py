@@ -20,7 +20,8 @@ from pysph.solver.application import Application
 from pysph.sph.scheme import add_bool_argument
 
 from .scene import H_UPDATES, default_gas, default_liquid
-from .scheme import (CONTINUITY_ACROSS, MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS,
+from .scheme import (CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES,
+                     MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS,
                      YangKongScheme)
 from .scene import SceneEffects
 
@@ -117,6 +118,14 @@ class TwoPhaseApplication(Application):
                            'momentum equation: absolute (Eq. 12 as printed) '
                            'or gauge (p - p_r; a uniform pressure then '
                            'exerts no force on disordered particles) '
+                           '(default %(default)s).')
+        group.add_argument('--cross-phase-pressure',
+                           choices=CROSS_PHASE_PRESSURES,
+                           default=d.get('cross_phase_pressure', 'signed'),
+                           dest='cross_phase_pressure', help='Pressures in '
+                           'the momentum term between unlike phases: signed '
+                           '(Eq. 12) or no-tension (each clipped at 0, so '
+                           'a liquid in tension does not pull gas in) '
                            '(default %(default)s).')
         group.add_argument('--shift-coeff', type=float,
                            default=d.get('shift_coeff', 0.0),
@@ -229,6 +238,7 @@ class TwoPhaseApplication(Application):
                 interface_eps=o.interface_eps,
                 neighbour_count=o.neighbour_count,
                 momentum_pressure=o.momentum_pressure,
+                cross_phase_pressure=o.cross_phase_pressure,
                 shift_coeff=o.shift_coeff,
                 shift_phases=self._shift_phases(o.shift_phases))
         except ValueError as exc:

@@ -177,6 +177,41 @@ class MomentumPressure(Equation):
         d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
 
 
+class MomentumPressureNoTension(Equation):
+    r"""**Pressure term between unlike phases, without tension** -- Eq. (12)
+    of Yang & Kong with each pressure clipped at zero.
+
+    .. math:: \frac{d\mathbf{u}_i}{dt} \mathrel{+}= -\sum_{j \in
+              \text{other phase}} m_j \frac{\max(p_i, 0) + \max(p_j, 0)
+              - 2 p_b}{\rho_i \rho_j} \nabla_i \bar W_{ij}
+
+    Used in place of :class:`MomentumPressure` for the sources of the other
+    phase when the scheme's ``cross_phase_pressure`` is ``'no-tension'``;
+    pairs of one phase keep Eq. (12) as printed.  A liquid in tension
+    (:math:`p < 0`: expanded by more than :math:`p_r / (\rho_r c^2)`) then
+    cannot pull gas into itself: a real liquid would cavitate or let go of
+    the gas, it would not attract it.  Where both pressures are positive
+    the term is Eq. (12) exactly.  Antisymmetric in :math:`i, j` (both
+    sides clip the same two pressures), so momentum is conserved.
+    Measured motivation: the cylinder's waterline, where water expanded by
+    1.4 % (p = -2.4e4 Pa at c_l = 60 m/s, p_r = 1e4 Pa) pulled a gas
+    particle in and the gas reached 2.2e3 m/s (docs/stability.md).
+    """
+
+    def __init__(self, dest, sources, p_b=0.0):
+        self.p_b = p_b
+        super(MomentumPressureNoTension, self).__init__(dest, sources)
+
+    def loop(self, d_idx, s_idx, d_rho, s_rho, d_p, s_p, s_m, d_au, d_av, d_aw,
+             DWI, DWJ):
+        p_i = max(d_p[d_idx], 0.0)
+        p_j = max(s_p[s_idx], 0.0)
+        fac = -0.5 * s_m[s_idx] * (p_i + p_j - 2.0 * self.p_b) / (d_rho[d_idx] * s_rho[s_idx])  # Eq. (12), p clipped at 0
+        d_au[d_idx] += fac * (DWI[0] + DWJ[0])
+        d_av[d_idx] += fac * (DWI[1] + DWJ[1])
+        d_aw[d_idx] += fac * (DWI[2] + DWJ[2])
+
+
 class InterfacePressureRepulsion(Equation):
     r"""**Interface term between unlike phases** (not in Yang & Kong; the
     interface term of Grenier et al., J. Comput. Phys. 228, 2009).

@@ -23,6 +23,10 @@ CONTINUITY_ACROSS = ('one-way', 'lighter', 'volume', 'mass')
 #: gauge (minus p_r).
 MOMENTUM_PRESSURES = ('absolute', 'gauge')
 
+#: Pressures in the momentum term between unlike phases: as they are, or
+#: clipped at zero (no tension across the interface).
+CROSS_PHASE_PRESSURES = ('signed', 'no-tension')
+
 #: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
 NEIGHBOUR_COUNTS = ('smooth', 'count')
 
@@ -144,6 +148,11 @@ class YangKongScheme(Scheme):
         ``'absolute'`` (Eq. (12) as printed, :math:`p_i + p_j`) or
         ``'gauge'`` (:math:`p_i + p_j - 2p_r`; see
         :class:`~pysph_adaptive.equations.MomentumPressure`).
+    cross_phase_pressure : str
+        ``'signed'`` (default, Eq. (12) for every pair) or ``'no-tension'``
+        (pairs of unlike phases clip each pressure at zero,
+        :class:`~pysph_adaptive.equations.MomentumPressureNoTension`; the
+        cylinder scene's default).
     neighbour_count : str
         ``'count'`` (default, the raw count as printed) or ``'smooth'``
         (kernel estimate of :math:`N_i`); see
@@ -169,7 +178,8 @@ class YangKongScheme(Scheme):
                  cfl_visc=0.125, continuity_across='lighter',
                  band_every=200, adapt_every=1, interface_eps=0.0,
                  neighbour_count='count', momentum_pressure='absolute',
-                 shift_coeff=0.0, shift_phases=()):
+                 cross_phase_pressure='signed', shift_coeff=0.0,
+                 shift_phases=()):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
@@ -189,6 +199,7 @@ class YangKongScheme(Scheme):
         self.interface_eps = interface_eps
         self.neighbour_count = neighbour_count
         self.momentum_pressure = momentum_pressure
+        self.cross_phase_pressure = cross_phase_pressure
         self.shift_coeff = shift_coeff
         self.shift_phases = tuple(shift_phases)
         self.validate()
@@ -232,6 +243,9 @@ class YangKongScheme(Scheme):
         _check(self.momentum_pressure in MOMENTUM_PRESSURES,
                "momentum_pressure must be one of %s, got %r"
                % (', '.join(MOMENTUM_PRESSURES), self.momentum_pressure))
+        _check(self.cross_phase_pressure in CROSS_PHASE_PRESSURES,
+               "cross_phase_pressure must be one of %s, got %r"
+               % (', '.join(CROSS_PHASE_PRESSURES), self.cross_phase_pressure))
         _check(self.shift_coeff >= 0, "shift_coeff (particle shifting A) must "
                "be >= 0 (0 = off), got %r" % (self.shift_coeff,))
         for ph in self.shift_phases:
@@ -340,8 +354,15 @@ class YangKongScheme(Scheme):
                     forces.append(cls(dest=f, sources=others))
             if solids:
                 forces.append(eq.ContinuitySolid(dest=f, sources=solids))
-            forces.append(eq.MomentumPressure(dest=f, sources=fluids, p_b=p_b))
             unlike = [o for o in fluids if o != f]
+            if unlike and self.cross_phase_pressure == 'no-tension':
+                forces.append(eq.MomentumPressure(dest=f, sources=[f],
+                                                  p_b=p_b))
+                forces.append(eq.MomentumPressureNoTension(
+                    dest=f, sources=unlike, p_b=p_b))
+            else:
+                forces.append(eq.MomentumPressure(dest=f, sources=fluids,
+                                                  p_b=p_b))
             if unlike and self.interface_eps > 0:
                 forces.append(eq.InterfacePressureRepulsion(
                     dest=f, sources=unlike, eps=self.interface_eps))
