@@ -100,3 +100,39 @@ def test_scaled_cells_enlarges_the_search_cells():
         assert dm.manager.cell_size == 4 * stock
     nnps.update_domain()
     assert dm.manager.cell_size == stock
+
+
+def test_long_run_cost_tiny(tmp_path, run):
+    """The long-run cost estimate on a 6-step adaptive run of the small wet
+    film: it reads the run's options, restarts from its saved states and
+    integrates the per-step cost over the run."""
+    import long_run_cost
+    cls = long_run_cost.scene_class('tiny')
+    run_dir = tmp_path / 'run'
+    run(cls(fname='drop_impact_wet'), run_dir, '--adaptive', '--level', 2,
+        '--coarsest-level', 0, '--cr-gas', 1.2, '--tf', 1e-3,
+        '--max-steps', 6, '--pfreq', 2)
+    # The options set by the script itself (-d, -q, --pfreq, --max-steps)
+    # are dropped.
+    assert long_run_cost.run_options(str(run_dir)) == [
+        '--adaptive', '--level', '2', '--coarsest-level', '0', '--cr-gas',
+        '1.2', '--tf', '0.001']
+    result = long_run_cost.main([str(run_dir), '--size', 'tiny',
+                                 '--samples', '3', '--steps', '2',
+                                 '--results', str(tmp_path)])
+    saved = json.loads((tmp_path / 'long_run_cost_wet_paper_cr1.2.json')
+                       .read_text())
+    assert [s['start_iteration'] for s in saved['samples']] == [0, 2, 6]
+    assert all(s['steps'] == 2 for s in saved['samples'] + saved['reference'])
+    assert saved['reached'] == dict(iteration=6, t=saved['reached']['t'],
+                                    tf=1e-3, finished=False)
+    est = result['estimate']
+    # Level 2 liquid, gas coarsened to Level 0: fewer particles than the
+    # uniform Level 2 reference, and the cost integrates over 6 steps.
+    assert saved['samples'][0]['particles'] < \
+        saved['reference'][0]['particles']
+    assert 1 < est['ideal_speedup']
+    assert est['adaptive_wall_time'] > 0 and est['reference_wall_time'] > 0
+    assert result['logged']['segments'] == 1
+    assert [o['iteration'] for o in result['logged']['outputs']] == [0, 2, 4,
+                                                                     6]
