@@ -16,9 +16,12 @@ of the accuracy-cost benchmark's quick size (8 x 4 mm, Level 2 = 0.05 mm):
   times larger (``--cell-factor``, default 4 = the adaptive run's
   h_max / h_min), everything else unchanged;
 * ``adaptive, <nnps>``: the adaptive C_r = 1.2 run (Level 2 -> 0) with each
-  of PySPH's searches given by ``--nnps`` (default ``ll sfc tree
+  of PySPH's searches given by ``--nnps`` (default ``ll fine sfc tree
   comp_tree``; ``strat_hash`` and ``esh`` were about 50 x and 2.8 x slower
-  than ``ll`` here, so they are left out by default).
+  than ``ll`` here, so they are left out by default).  ``fine`` is this
+  package's search with cells that follow the finest particle
+  (``--nnps-cells fine``, the scenes' default; ``pysph_adaptive.nnps``);
+  every other case runs with PySPH's own (``--nnps-cells coarsest``).
 
 Each case runs ``--repeat`` times (later passes in reverse order); the
 fastest pass counts.  Wall time is the whole ``app.run`` for ``--steps``
@@ -96,19 +99,21 @@ def main(argv=None):
     p.add_argument('--steps', type=int, default=200)
     p.add_argument('--repeat', type=int, default=2)
     p.add_argument('--cell-factor', type=float, default=4.0)
-    p.add_argument('--nnps', nargs='+', default=['ll', 'sfc', 'tree',
-                                                  'comp_tree'])
+    p.add_argument('--nnps', nargs='+', default=['ll', 'fine', 'sfc',
+                                                  'tree', 'comp_tree'])
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
     o = p.parse_args(argv)
     if o.steps < 1 or o.repeat < 1 or not o.cell_factor >= 1:
         p.error('--steps and --repeat must be >= 1, --cell-factor >= 1')
-    uniform = ['--no-adaptive', '--level', '2']
+    stock = ['--nnps-cells', 'coarsest']
+    uniform = ['--no-adaptive', '--level', '2'] + stock
     adaptive = ['--adaptive', '--level', '2', '--coarsest-level', '0',
                 '--cr-gas', '1.2']
     cases = [('uniform', uniform, 1),
              ('uniform, cells x %g' % o.cell_factor, uniform, o.cell_factor)]
-    cases += [('adaptive, %s' % n, adaptive + ['--nnps', n], 1)
-              for n in o.nnps]
+    cases += [('adaptive, %s' % n, adaptive + (
+        ['--nnps', 'll', '--nnps-cells', 'fine'] if n == 'fine' else
+        ['--nnps', n] + stock), 1) for n in o.nnps]
     work = tempfile.mkdtemp(prefix='nnps_cost_')
     walls = {c[0]: [] for c in cases}
     counts = {}

@@ -173,6 +173,15 @@ class TwoPhaseApplication(Application):
         group.add_argument('--adapt-every', type=int, default=1,
                            dest='adapt_every', help='Steps between '
                            'split/merge passes (default 1).')
+        group.add_argument('--nnps-cells', choices=('fine', 'coarsest'),
+                           default='fine', dest='nnps_cells',
+                           help='Cells of the default linked-list '
+                           'neighbour search (--nnps ll): fine (cells '
+                           'follow the finest particle, with a per-cell '
+                           'max h; pysph_adaptive.nnps) or coarsest '
+                           '(PySPH\'s LinkedListNNPS, cells of the coarsest '
+                           'support).  The same neighbours either way '
+                           '(default %(default)s).')
         group.add_argument('--output-at-times', default='',
                            dest='output_at_times', metavar='T1,T2,...',
                            help='Also write output at these times (s).')
@@ -502,7 +511,18 @@ class TwoPhaseApplication(Application):
         return self._tool(StabilityMonitor)
 
     def create_nnps(self):
-        return None
+        """The fine-cell linked-list search (``--nnps-cells fine``, for the
+        default ``--nnps ll``); ``None`` lets PySPH build the search the
+        options ask for."""
+        o = self.options
+        if o.nnps != 'll' or o.nnps_cells != 'fine':
+            return None
+        from .nnps import fine_cell_nnps_class
+        return fine_cell_nnps_class()(
+            dim=self.solver.dim, particles=self.particles,
+            radius_scale=self.solver.kernel.radius_scale,
+            domain=self.domain, fixed_h=self.solver.fixed_h or o.fixed_h,
+            cache=o.cache_nnps, sort_gids=o.sort_gids)
 
     # -- results ----------------------------------------------------------
     def measure(self, arrays, t):

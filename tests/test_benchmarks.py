@@ -69,12 +69,12 @@ def test_nnps_cost_tiny(tmp_path):
     from pysph_adaptive.domain import FastGhostDomainManager
     update = FastGhostDomainManager.update
     nnps_cost.main(['--steps', '3', '--repeat', '1', '--nnps', 'll',
-                    'tree', '--results', str(tmp_path)])
+                    'fine', 'tree', '--results', str(tmp_path)])
     assert FastGhostDomainManager.update is update
     saved = json.loads((tmp_path / 'nnps_cost_serial.json').read_text())
     rows = {r['case']: r for r in saved['rows']}
     assert set(rows) == {'uniform', 'uniform, cells x 4', 'adaptive, ll',
-                         'adaptive, tree'}
+                         'adaptive, fine', 'adaptive, tree'}
     assert rows['uniform']['fluid_particles'] == \
         rows['uniform, cells x 4']['fluid_particles']
     assert rows['adaptive, ll']['fluid_particles'] < \

@@ -1,0 +1,197 @@
+# cython: language_level=3, embedsignature=True
+# distutils: language=c++
+# distutils: define_macros=NPY_NO_DEPRECATED_API=NPY_1_7_API_VERSION
+"""A linked-list neighbour search whose cells follow the finest particle.
+
+PySPH's ``LinkedListNNPS`` bins every particle into cells of side
+``radius_scale * h_max`` and scans the 3 x 3 (x 3) cells around a particle.
+With particles of several spacings, that cell is the coarsest particle's
+support, and a fine particle scans many times as many candidates as it
+has neighbours (16 x in 2D at a 4:1 spacing ratio).
+
+``FineCellNNPS`` divides that cell into ``n = floor(h_max / h_min)``
+(at most ``max_divisions``) per side, so a cell is at least the finest
+particle's support, and keeps, per cell, the largest h of its particles.
+With h nearly uniform (n = 1) the cells are PySPH's.  For a
+particle i it visits the cells within ``radius_scale * max(h_i, h_max)``
+and skips, before touching its particles, every cell whose nearest point
+is farther than ``radius_scale * max(h_i, h_max,cell)``.  It returns the
+same neighbours as ``LinkedListNNPS``: every j with ``|x_ij| < radius_scale
+* max(h_i, h_j)`` (the symmetric support of the scheme).
+
+Compiled at first use with compyle, like PySPH's equations, and cached in
+``~/.pysph/source``; see :mod:`pysph_adaptive.nnps`.
+"""
+from libc.math cimport ceil
+from cyarray.carray cimport DoubleArray, UIntArray
+from pysph.base.nnps_base cimport (NNPSParticleArrayWrapper,
+                                   find_cell_id_raw, get_valid_cell_index,
+                                   norm2, UINT_MAX)
+from pysph.base.linked_list_nnps cimport LinkedListNNPS
+
+cimport cython
+
+
+cdef inline double _gap(double x, double lo, double size) noexcept nogil:
+    """Distance from x to the interval [lo, lo + size] (0 inside)."""
+    if x < lo:
+        return lo - x
+    if x > lo + size:
+        return x - lo - size
+    return 0.0
+
+
+cdef class FineCellNNPS(LinkedListNNPS):
+    """Linked-list search with cells sized by the finest particle and a
+    per-cell maximum h (module docstring)."""
+
+    cdef public list cell_hmaxs      # per array: max h in each cell
+    cdef public DoubleArray array_hmax   # per array: max h
+    cdef public int max_divisions    # most cells per side of PySPH's cell
+    cdef public int divisions        # cells per side of PySPH's cell, now
+    cdef public double divided_cell  # the cell size set by the last update
+    cdef DoubleArray cur_hmax
+    cdef double cur_src_hmax
+
+    def __init__(self, int dim, list particles, double radius_scale=2.0,
+                 int ghost_layers=1, domain=None, bint fixed_h=False,
+                 bint cache=False, bint sort_gids=False,
+                 int max_divisions=8):
+        if not max_divisions >= 1:
+            raise ValueError('max_divisions must be >= 1, got %r'
+                             % max_divisions)
+        self.max_divisions = max_divisions
+        self.divisions = 1
+        self.divided_cell = -1.0
+        self.cell_hmaxs = [DoubleArray() for i in range(len(particles))]
+        self.array_hmax = DoubleArray(len(particles))
+        LinkedListNNPS.__init__(self, dim, particles, radius_scale,
+                                ghost_layers, domain, fixed_h, cache,
+                                sort_gids)
+
+    cpdef update(self):
+        # The domain manager sized its cells by h_max (and has built its
+        # ghost strips with them); bin into n x n (x n) times smaller cells,
+        # each at least the finest support.  Called again without a domain
+        # update (cells already divided), it keeps them.
+        manager = self.domain.manager
+        cdef double coarse = manager.cell_size
+        cdef int n = 1
+        if coarse != self.divided_cell:
+            if manager.hmin > 0:
+                n = <int>(coarse / manager.hmin)
+            n = max(1, min(n, self.max_divisions))
+            self.divisions = n
+            self.divided_cell = coarse / n
+            manager.set_cell_size(self.divided_cell)
+        LinkedListNNPS.update(self)
+
+    cpdef _refresh(self):
+        LinkedListNNPS._refresh(self)
+        cdef int i
+        cdef long c
+        cdef DoubleArray hm
+        for i in range(self.narrays):
+            hm = self.cell_hmaxs[i]
+            hm.resize(self.n_cells)
+            for c in range(self.n_cells):
+                hm.data[c] = 0.0
+            self.array_hmax.data[i] = 0.0
+
+    @cython.boundscheck(False)
+    @cython.wraparound(False)
+    cpdef _bin(self, int pa_index, UIntArray indices):
+        LinkedListNNPS._bin(self, pa_index, indices)
+        cdef NNPSParticleArrayWrapper pa = self.pa_wrappers[pa_index]
+        cdef double* x = pa.x.data
+        cdef double* y = pa.y.data
+        cdef double* z = pa.z.data
+        cdef double* h = pa.h.data
+        cdef double* xmin = self.xmin.data
+        cdef double* hm = (<DoubleArray>self.cell_hmaxs[pa_index]).data
+        cdef double cs = self.cell_size
+        cdef double hmax = self.array_hmax.data[pa_index]
+        cdef int cx, cy, cz
+        cdef long c
+        cdef size_t k, i
+        for k in range(indices.length):
+            i = indices.data[k]
+            find_cell_id_raw(x[i] - xmin[0], y[i] - xmin[1], z[i] - xmin[2],
+                             cs, &cx, &cy, &cz)
+            c = get_valid_cell_index(cx, cy, cz, self.ncells_per_dim.data,
+                                     self.dim, self.n_cells)
+            if c > -1 and h[i] > hm[c]:
+                hm[c] = h[i]
+            if h[i] > hmax:
+                hmax = h[i]
+        self.array_hmax.data[pa_index] = hmax
+
+    cpdef set_context(self, int src_index, int dst_index):
+        LinkedListNNPS.set_context(self, src_index, dst_index)
+        self.cur_hmax = self.cell_hmaxs[src_index]
+        self.cur_src_hmax = self.array_hmax.data[src_index]
+
+    @cython.boundscheck(False)
+    @cython.wraparound(False)
+    @cython.cdivision(True)
+    cdef void find_nearest_neighbors(self, size_t d_idx,
+                                     UIntArray nbrs) noexcept nogil:
+        cdef double* s_x = self.src.x.data
+        cdef double* s_y = self.src.y.data
+        cdef double* s_z = self.src.z.data
+        cdef double* s_h = self.src.h.data
+        cdef unsigned int* s_gid = self.src.gid.data
+        cdef unsigned int* head = self.head.data
+        cdef unsigned int* next = self.next.data
+        cdef double* hm = self.cur_hmax.data
+        cdef double* xmin = self.xmin.data
+        cdef int* ncd = self.ncells_per_dim.data
+        cdef int dim = self.dim
+        cdef int n_cells = self.n_cells
+        cdef double rs = self.radius_scale
+        cdef double cs = self.cell_size
+
+        cdef double x = self.dst.x.data[d_idx]
+        cdef double y = self.dst.y.data[d_idx]
+        cdef double z = self.dst.z.data[d_idx]
+        cdef double hi = self.dst.h.data[d_idx]
+        cdef double hi2 = rs * rs * hi * hi
+        cdef double hj2, xij2, gx, gy, gz, hc, reach_h
+        cdef int cx, cy, cz, ix, iy, iz, reach, ry, rz
+        cdef long cell, orig_length = nbrs.length
+        cdef unsigned int j
+
+        reach_h = hi if hi > self.cur_src_hmax else self.cur_src_hmax
+        reach = <int>ceil(rs * reach_h / cs)
+        ry = reach if dim > 1 else 0
+        rz = reach if dim > 2 else 0
+        find_cell_id_raw(x - xmin[0], y - xmin[1], z - xmin[2], cs,
+                         &cx, &cy, &cz)
+        for ix in range(cx - reach, cx + reach + 1):
+            if ix < 0 or ix >= ncd[0]:
+                continue
+            gx = _gap(x, xmin[0] + ix * cs, cs)
+            for iy in range(cy - ry, cy + ry + 1):
+                if iy < 0 or iy >= ncd[1]:
+                    continue
+                gy = _gap(y, xmin[1] + iy * cs, cs) if dim > 1 else 0.0
+                for iz in range(cz - rz, cz + rz + 1):
+                    cell = get_valid_cell_index(ix, iy, iz, ncd, dim,
+                                                n_cells)
+                    if cell < 0:
+                        continue
+                    # Skip the cell if none of its particles can reach i.
+                    hc = hm[cell] if hm[cell] > hi else hi
+                    gz = _gap(z, xmin[2] + iz * cs, cs) if dim > 2 else 0.0
+                    if norm2(gx, gy, gz) >= rs * rs * hc * hc:
+                        continue
+                    j = head[cell]
+                    while j != UINT_MAX:
+                        hj2 = rs * rs * s_h[j] * s_h[j]
+                        xij2 = norm2(s_x[j] - x, s_y[j] - y, s_z[j] - z)
+                        if xij2 < hi2 or xij2 < hj2:
+                            nbrs.c_append(j)
+                        j = next[j]
+        if self.sort_gids:
+            self._sort_neighbors(&nbrs.data[orig_length],
+                                 nbrs.length - orig_length, s_gid)

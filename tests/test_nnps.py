@@ -1,0 +1,91 @@
+"""The fine-cell neighbour search returns PySPH's neighbours."""
+import numpy as np
+import pytest
+from cyarray.carray import UIntArray
+from pysph.base.nnps import DomainManager, LinkedListNNPS
+from pysph.base.utils import get_particle_array
+from pysph.solver.utils import get_files, load
+
+from pysph_adaptive.nnps import fine_cell_nnps_class
+
+
+def _arrays(seed, n=3000):
+    """Two arrays in a 1 x 0.5 box: one with h 0.01 on the left half and
+    0.04 on the right (a 4:1 spacing jump, +-10 %), one with h in
+    [0.02, 0.04]."""
+    rng = np.random.default_rng(seed)
+    x, y = rng.random(n), 0.5 * rng.random(n)
+    h = np.where(x < 0.5, 0.01, 0.04) * (1 + 0.1 * rng.random(n))
+    a = get_particle_array(name='a', x=x, y=y, h=h)
+    m = n // 2
+    b = get_particle_array(name='b', x=rng.random(m), y=0.5 * rng.random(m),
+                           h=0.02 + 0.02 * rng.random(m))
+    return [a, b]
+
+
+def _neighbours(nnps, arrays):
+    out = {}
+    nb = UIntArray()
+    for s in range(len(arrays)):
+        for d in range(len(arrays)):
+            for i in range(arrays[d].get_number_of_particles()):
+                nnps.get_nearest_particles(s, d, i, nb)
+                out[s, d, i] = sorted(nb.get_npy_array().tolist())
+    return out
+
+
+@pytest.mark.parametrize('periodic', [False, True], ids=['box', 'periodic'])
+def test_fine_cells_find_the_linked_list_neighbours(periodic):
+    arrays = _arrays(1)
+    kw = dict(xmin=0, xmax=1, ymin=0, ymax=0.5, periodic_in_x=True)
+
+    def search(cls):
+        dm = DomainManager(**kw) if periodic else None
+        return cls(dim=2, particles=arrays, radius_scale=2.0, domain=dm)
+    ll = search(LinkedListNNPS)
+    ref = _neighbours(ll, arrays)
+    fine = search(fine_cell_nnps_class())
+    # 0.044 / 0.01 -> the coarse cell is divided 4 times per side.
+    assert fine.divisions == 4
+    assert fine.n_cells > 10 * ll.n_cells
+    got = _neighbours(fine, arrays)
+    assert got == ref
+    assert sum(len(v) for v in got.values()) > 10 * len(got)
+    # A second update without a domain update keeps the cells.
+    cells = fine.cell_size
+    fine.update()
+    assert fine.cell_size == cells and _neighbours(fine, arrays) == ref
+
+
+def test_uniform_h_keeps_pysph_cells():
+    pa = get_particle_array(name='a', x=np.linspace(0, 1, 50),
+                            y=np.zeros(50), h=np.full(50, 0.03))
+    ll = LinkedListNNPS(dim=2, particles=[pa], radius_scale=2.0)
+    fine = fine_cell_nnps_class()(dim=2, particles=[pa], radius_scale=2.0)
+    assert fine.divisions == 1 and fine.cell_size == ll.cell_size
+    assert _neighbours(fine, [pa]) == _neighbours(ll, [pa])
+
+
+def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path):
+    """With neighbours sorted by gid (PySPH's --sort-gids) the two searches
+    give the same neighbour order, so an adaptive run is bitwise equal."""
+    from drop_impact_wet import D, DropImpactWet
+
+    class SmallWet(DropImpactWet):
+        width = 8 * D
+        height = 4 * D
+    last = {}
+    for cells in ('coarsest', 'fine'):
+        out = tmp_path / cells
+        app = run(SmallWet(fname='w'), out, '--adaptive', '--level', 2,
+                  '--coarsest-level', 0, '--cr-gas', 1.2, '--tf', 1,
+                  '--max-steps', 20, '--pfreq', 20, '--no-monitor',
+                  '--sort-gids', '--nnps-cells', cells)
+        kind = type(app.nnps).__name__
+        assert kind == ('FineCellNNPS' if cells == 'fine' else
+                        'LinkedListNNPS')
+        last[cells] = load(get_files(str(out), 'w')[-1])['arrays']
+    for ph in ('liquid', 'gas'):
+        a, b = last['coarsest'][ph], last['fine'][ph]
+        for prop in ('x', 'y', 'u', 'v', 'rho', 'h'):
+            assert np.array_equal(a.get(prop), b.get(prop)), (ph, prop)
