@@ -66,9 +66,14 @@ def test_uniform_h_keeps_pysph_cells():
     assert _neighbours(fine, [pa]) == _neighbours(ll, [pa])
 
 
-def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path):
+@pytest.mark.parametrize('openmp', [[], ['--openmp']], ids=['serial',
+                                                            'openmp'])
+def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path,
+                                                             openmp):
     """With neighbours sorted by gid (PySPH's --sort-gids) the two searches
-    give the same neighbour order, so an adaptive run is bitwise equal."""
+    give the same neighbour order, so an adaptive run is bitwise equal;
+    also when the fine-cell run uses OpenMP (each particle's sum is still
+    in one thread, in the same order)."""
     from drop_impact_wet import D, DropImpactWet
 
     class SmallWet(DropImpactWet):
@@ -80,7 +85,8 @@ def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path):
         app = run(SmallWet(fname='w'), out, '--adaptive', '--level', 2,
                   '--coarsest-level', 0, '--cr-gas', 1.2, '--tf', 1,
                   '--max-steps', 20, '--pfreq', 20, '--no-monitor',
-                  '--sort-gids', '--nnps-cells', cells)
+                  '--sort-gids', '--nnps-cells', cells,
+                  *(openmp if cells == 'fine' else []))
         kind = type(app.nnps).__name__
         assert kind == ('FineCellNNPS' if cells == 'fine' else
                         'LinkedListNNPS')
