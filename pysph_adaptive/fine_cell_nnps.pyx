@@ -10,14 +10,16 @@ support, and a fine particle scans many times as many candidates as it
 has neighbours (16 x in 2D at a 4:1 spacing ratio).
 
 ``FineCellNNPS`` divides that cell into ``n = floor(h_max / h_min)``
-(at most ``max_divisions``) per side, so a cell is at least the finest
-particle's support, and keeps, per cell, the largest h of its particles.
-With h nearly uniform (n = 1) the cells are PySPH's.  For a
-particle i it visits the cells within ``radius_scale * max(h_i, h_max)``
-and skips, before touching its particles, every cell whose nearest point
-is farther than ``radius_scale * max(h_i, h_max,cell)``.  It returns the
-same neighbours as ``LinkedListNNPS``: every j with ``|x_ij| < radius_scale
-* max(h_i, h_j)`` (the symmetric support of the scheme).
+(at most ``max_divisions``) per side, so that a cell is at least the
+finest particle's support.  With h nearly uniform (n = 1) the cells are
+PySPH's.  Per source array and cell it keeps the largest h of the cell's
+particles (``h_cell``) and the largest h within reach of the cell
+(``H``, a running maximum over the cells within ``radius_scale * h_max``).
+For a particle i it visits the cells within ``radius_scale * max(h_i,
+H)`` and skips, before touching its particles, every cell whose nearest
+point is at least ``radius_scale * max(h_i, h_cell)`` away.  It returns
+the same neighbours as ``LinkedListNNPS``: every j with ``|x_ij| <
+radius_scale * max(h_i, h_j)`` (the symmetric support of the scheme).
 
 Compiled at first use with compyle, like PySPH's equations, and cached in
 ``~/.pysph/source``; see :mod:`pysph_adaptive.nnps`.
@@ -46,11 +48,12 @@ cdef class FineCellNNPS(LinkedListNNPS):
     per-cell maximum h (module docstring)."""
 
     cdef public list cell_hmaxs      # per array: max h in each cell
+    cdef public list window_hmaxs    # per array: max h within reach of a cell
     cdef public DoubleArray array_hmax   # per array: max h
     cdef public int max_divisions    # most cells per side of PySPH's cell
     cdef public int divisions        # cells per side of PySPH's cell, now
     cdef public double divided_cell  # the cell size set by the last update
-    cdef DoubleArray cur_hmax
+    cdef DoubleArray cur_hmax, cur_window
     cdef double cur_src_hmax
 
     def __init__(self, int dim, list particles, double radius_scale=2.0,
@@ -64,6 +67,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
         self.divisions = 1
         self.divided_cell = -1.0
         self.cell_hmaxs = [DoubleArray() for i in range(len(particles))]
+        self.window_hmaxs = [DoubleArray() for i in range(len(particles))]
         self.array_hmax = DoubleArray(len(particles))
         LinkedListNNPS.__init__(self, dim, particles, radius_scale,
                                 ghost_layers, domain, fixed_h, cache,
@@ -96,6 +100,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
             hm.resize(self.n_cells)
             for c in range(self.n_cells):
                 hm.data[c] = 0.0
+            (<DoubleArray>self.window_hmaxs[i]).resize(self.n_cells)
             self.array_hmax.data[i] = 0.0
 
     @cython.boundscheck(False)
@@ -125,10 +130,54 @@ cdef class FineCellNNPS(LinkedListNNPS):
             if h[i] > hmax:
                 hmax = h[i]
         self.array_hmax.data[pa_index] = hmax
+        self._window_max(pa_index)
+
+    @cython.boundscheck(False)
+    @cython.wraparound(False)
+    cdef _window_max(self, int pa_index):
+        """``window[c]``: the largest h of this array's particles in the
+        cells within ``R = ceil(radius_scale * h_max / cell)`` of cell c (a
+        separable running maximum, one pass per direction).  Any particle j
+        of this array that is a neighbour of a particle i in cell c lies in
+        that window, so ``radius_scale * max(h_i, window[c])`` bounds the
+        search around i."""
+        cdef double* hm = (<DoubleArray>self.cell_hmaxs[pa_index]).data
+        cdef DoubleArray win_arr = self.window_hmaxs[pa_index]
+        cdef double* win = win_arr.data
+        cdef int* ncd = self.ncells_per_dim.data
+        cdef int R = <int>ceil(self.radius_scale *
+                               self.array_hmax.data[pa_index] / self.cell_size)
+        cdef long n = self.n_cells
+        cdef DoubleArray tmp_arr = DoubleArray(n)
+        cdef double* tmp = tmp_arr.data
+        cdef double* src
+        cdef double* dst
+        cdef double m
+        cdef long c, stride
+        cdef int d, ix, iy, iz, k, lo, hi, nd, pos
+        for c in range(n):
+            win[c] = hm[c]
+        for d in range(self.dim):
+            nd = ncd[d]
+            if nd <= 1:
+                continue
+            stride = 1 if d == 0 else (ncd[0] if d == 1 else ncd[0] * ncd[1])
+            for c in range(n):
+                tmp[c] = win[c]
+            for c in range(n):
+                pos = <int>((c // stride) % nd)
+                lo = pos - R if pos - R > 0 else 0
+                hi = pos + R if pos + R < nd - 1 else nd - 1
+                m = 0.0
+                for k in range(lo, hi + 1):
+                    if tmp[c + (k - pos) * stride] > m:
+                        m = tmp[c + (k - pos) * stride]
+                win[c] = m
 
     cpdef set_context(self, int src_index, int dst_index):
         LinkedListNNPS.set_context(self, src_index, dst_index)
         self.cur_hmax = self.cell_hmaxs[src_index]
+        self.cur_window = self.window_hmaxs[src_index]
         self.cur_src_hmax = self.array_hmax.data[src_index]
 
     @cython.boundscheck(False)
@@ -161,12 +210,17 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef long cell, orig_length = nbrs.length
         cdef unsigned int j
 
-        reach_h = hi if hi > self.cur_src_hmax else self.cur_src_hmax
+        find_cell_id_raw(x - xmin[0], y - xmin[1], z - xmin[2], cs,
+                         &cx, &cy, &cz)
+        # The largest h among the source particles that can reach i.
+        cell = get_valid_cell_index(cx, cy, cz, ncd, dim, n_cells)
+        reach_h = self.cur_window.data[cell] if cell > -1 else \
+            self.cur_src_hmax
+        if hi > reach_h:
+            reach_h = hi
         reach = <int>ceil(rs * reach_h / cs)
         ry = reach if dim > 1 else 0
         rz = reach if dim > 2 else 0
-        find_cell_id_raw(x - xmin[0], y - xmin[1], z - xmin[2], cs,
-                         &cx, &cy, &cz)
         for ix in range(cx - reach, cx + reach + 1):
             if ix < 0 or ix >= ncd[0]:
                 continue
