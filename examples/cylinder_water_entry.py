@@ -63,7 +63,6 @@ class CylinderWaterEntry(TwoPhaseApplication):
     length_unit = (1.0, 'm')
     time_unit = (1.0, 's')
     defaults = dict(c_liquid=60.0, c_gas=100.0, p_ref=1.0e4, tf=0.025,
-                    cross_phase_pressure="no-tension",
                     adaptive=True, cr_gas=1.0, cr_liquid=1.2)
     paper = dict(dx=0.001, dx_max=0.016, final_time=0.2, cr_gas=1.2)
     figure_times = (0.02, 0.05, 0.1, 0.15)

@@ -121,7 +121,7 @@ class TwoPhaseApplication(Application):
                            '(default %(default)s).')
         group.add_argument('--cross-phase-pressure',
                            choices=CROSS_PHASE_PRESSURES,
-                           default=d.get('cross_phase_pressure', 'signed'),
+                           default=d.get('cross_phase_pressure', 'no-tension'),
                            dest='cross_phase_pressure', help='Pressures in '
                            'the momentum term between unlike phases: signed '
                            '(Eq. 12) or no-tension (each clipped at 0, so '

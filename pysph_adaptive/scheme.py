@@ -149,10 +149,10 @@ class YangKongScheme(Scheme):
         ``'gauge'`` (:math:`p_i + p_j - 2p_r`; see
         :class:`~pysph_adaptive.equations.MomentumPressure`).
     cross_phase_pressure : str
-        ``'signed'`` (default, Eq. (12) for every pair) or ``'no-tension'``
-        (pairs of unlike phases clip each pressure at zero,
-        :class:`~pysph_adaptive.equations.MomentumPressureNoTension`; the
-        cylinder scene's default).
+        ``'signed'`` (default here, Eq. (12) for every pair, as printed) or
+        ``'no-tension'`` (pairs of unlike phases clip each pressure at
+        zero, :class:`~pysph_adaptive.equations.MomentumPressureNoTension`;
+        the scenes' default).
     neighbour_count : str
         ``'count'`` (default, the raw count as printed) or ``'smooth'``
         (kernel estimate of :math:`N_i`); see

@@ -55,16 +55,17 @@ def test_two_layer_hydrostatic_tank(run, tmp_path):
 
 @pytest.mark.parametrize('shift', [[], ['--shift-coeff', 1.0,
                                          '--shift-phases', 'gas,liquid'],
-                                    ['--cross-phase-pressure', 'no-tension']],
-                         ids=['no-shift', 'shift', 'no-tension'])
+                                    ['--cross-phase-pressure', 'signed']],
+                         ids=['no-shift', 'shift', 'signed'])
 def test_total_momentum_conserved_periodic(run, tmp_path, shift):
     """Antisymmetric pair forces: with gravity off and periodic boundaries
     the total momentum of both phases together stays at its initial value to
     round-off (relative to sum m|u|), through pressure, both viscosities,
     repulsion, variable h and Shepard re-initialisation -- and with particle
-    shifting, which moves positions only.  The no-tension cross-phase
-    term is checked too: the shaking takes the water's pressure from -440
-    to 900 Pa (p_r = 200 Pa; measured), so it clips."""
+    shifting, which moves positions only -- with the scenes' no-tension
+    cross-phase term (the shaking takes the water's pressure from -440 to
+    900 Pa, p_r = 200 Pa, measured, so it clips) and with Eq. (12) as
+    printed (``signed``)."""
     app = run(BoxScene(fname='mom'), tmp_path, '--periodic', '--shake', '0.05',
               '--c-liquid', '20', '--c-gas', '60', '--p-ref', '200',
               '--nx', '12', '--ny', '12', '--max-steps', 200, '--pfreq', 40,
