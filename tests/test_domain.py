@@ -1,6 +1,7 @@
-"""The fast ghost removal of :mod:`pysph_adaptive.domain` gives PySPH's
-result, bit for bit."""
+"""The fast ghost removal and creation of :mod:`pysph_adaptive.domain`
+give PySPH's result, bit for bit."""
 import numpy as np
+import pytest
 from pysph.base.nnps import DomainManager, LinkedListNNPS
 from pysph.solver.utils import get_files, load
 
@@ -73,3 +74,84 @@ def test_adaptive_periodic_run_is_unchanged(run, tmp_path, monkeypatch):
     b = load(get_files(str(tmp_path / 'stock'), 'stock')[-1])['arrays']
     for name in ('liquid', 'gas'):
         _same(a[name], b[name])
+
+
+CONFIGS = [dict(periodic_in_x=True), dict(periodic_in_y=True),
+           dict(periodic_in_x=True, periodic_in_y=True),
+           dict(mirror_in_y=True), dict(mirror_in_x=True),
+           dict(periodic_in_x=True, mirror_in_y=True)]
+
+
+def _ghosted(manager_cls, seed, **kw):
+    """400 gas particles, some outside the box, h varying 2:1, after three
+    domain updates with moves in between."""
+    rng = np.random.default_rng(seed)
+    x, y = rng.uniform(-0.02, 1.02, (2, 400))
+    pa = make_fluid('gas', x, y, 0.05, default_gas(100.0))
+    pa.u[:], pa.v[:] = rng.normal(size=(2, 400))
+    pa.h[:] *= 1 + rng.random(400)
+    dm = DomainManager(xmin=0, xmax=1, ymin=0, ymax=1, **kw)
+    dm.manager = manager_cls(xmin=0, xmax=1, ymin=0, ymax=1,
+                             backend=dm.backend, **kw)
+    LinkedListNNPS(dim=2, particles=[pa], radius_scale=2.0, domain=dm)
+    for _ in range(3):
+        pa.x[:pa.num_real_particles] += 0.03
+        pa.y[:pa.num_real_particles] -= 0.02
+        dm.update()
+    return pa
+
+
+@pytest.mark.parametrize('kw', CONFIGS, ids=[
+    '+'.join(sorted(c)) for c in CONFIGS])
+def test_vectorised_ghosts_are_pysph_ghosts(kw):
+    """The same real particles (box-wrapped) and the same ghosts, bit for
+    bit and in PySPH's order.  Periodic in x with a mirror in y (the drop
+    scenes): the same ghost rows, but PySPH's compiled module orders the
+    mirrored periodic ghosts differently, so the rows are compared as
+    sets.  Mirror in x is not vectorised and falls back to PySPH."""
+    from pysph.base.nnps_base import CPUDomainManager
+    ref = _ghosted(CPUDomainManager, 4, **kw)
+    pa = _ghosted(domain.FastGhostDomainManager, 4, **kw)
+    assert pa.get_number_of_particles() > 1.5 * pa.num_real_particles
+    if not ('periodic_in_x' in kw and 'mirror_in_y' in kw):
+        _same(pa, ref)
+        return
+    assert pa.num_real_particles == ref.num_real_particles
+    names = sorted(pa.properties)
+    n = pa.num_real_particles
+
+    def rows(a):
+        m = np.stack([a.get(p, only_real_particles=False).astype(float)
+                      for p in names], axis=1)
+        g = m[n:]
+        return m[:n], g[np.lexsort(g.T[::-1])]
+    (ra, ga), (rb, gb) = rows(pa), rows(ref)
+    assert np.array_equal(ra, rb) and np.array_equal(ga, gb)
+
+
+def test_wet_film_run_is_unchanged_by_the_vectorised_ghosts(run, tmp_path,
+                                                             monkeypatch):
+    """Periodic sides and a mirror top: with neighbours sorted by gid (so
+    that the ghosts' order does not matter) an adaptive run is bitwise the
+    run with PySPH's domain manager."""
+    import pysph_adaptive.drop_impact as drop
+    from drop_impact_wet import D, DropImpactWet
+
+    class SmallWet(DropImpactWet):
+        width = 8 * D
+        height = 4 * D
+    args = ['--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas',
+            1.2, '--tf', 1, '--max-steps', 60, '--pfreq', 60, '--no-monitor',
+            '--sort-gids']
+    fast = run(SmallWet(fname='w'), tmp_path / 'fast', *args)
+    assert isinstance(fast.domain.manager, domain.FastGhostDomainManager)
+    monkeypatch.setattr(drop, 'domain_manager', DomainManager)
+    stock = run(SmallWet(fname='w'), tmp_path / 'stock', *args)
+    assert not isinstance(stock.domain.manager,
+                          domain.FastGhostDomainManager)
+    a = load(get_files(str(tmp_path / 'fast'), 'w')[-1])['arrays']
+    b = load(get_files(str(tmp_path / 'stock'), 'w')[-1])['arrays']
+    for name in ('liquid', 'gas'):
+        for prop in ('x', 'y', 'u', 'v', 'rho', 'h', 'm'):
+            assert np.array_equal(a[name].get(prop), b[name].get(prop)), \
+                (name, prop)
