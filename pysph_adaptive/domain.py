@@ -125,26 +125,29 @@ class FastGhostDomainManager(CPUDomainManager):
         # its coordinates, the real particle it copies and the sign of its
         # v; a ghost's coordinate is moved from its source's with PySPH's
         # floating-point operations.
-        coords = {'x': x.copy(), 'y': y.copy()}
-        orig = np.arange(n)
-        sign = np.ones(n)
+        segs = {'x': [x.copy()], 'y': [y.copy()], 'orig': [np.arange(n)],
+                'sign': [np.ones(n)]}
+
+        def full(key):
+            if len(segs[key]) > 1:
+                segs[key] = [np.concatenate(segs[key])]
+            return segs[key][0]
 
         def add(src, coord, move, mirrored=False):
-            nonlocal orig, sign
-            for k, c in coords.items():
-                g = c[src]
-                coords[k] = np.concatenate([c, move(g) if k == coord else g])
-            orig = np.concatenate([orig, orig[src]])
-            sign = np.concatenate([sign, -sign[src] if mirrored else
-                                   sign[src]])
+            new = {k: full(k)[src] for k in segs}
+            new[coord] = move(new[coord])
+            if mirrored:
+                new['sign'] = -new['sign']
+            for k, v in new.items():
+                segs[k].append(v)
         if self.periodic_in_x:
             xt = self.xtranslate
             add(np.flatnonzero(x - self.xmin <= cs), 'x', lambda a: a + xt)
             add(np.flatnonzero(self.xmax - x <= cs), 'x', lambda a: a - xt)
         if self.periodic_in_y:
             yt = self.ytranslate
-            g = np.arange(n, len(orig))          # corners, of the x ghosts
-            gy = coords['y'][g]
+            g = np.arange(n, len(full('orig')))  # corners, of the x ghosts
+            gy = full('y')[g]
             low, high = g[gy - self.ymin <= cs], g[self.ymax - gy <= cs]
             add(low, 'y', lambda a: a + yt)
             add(high, 'y', lambda a: a - yt)
@@ -156,12 +159,12 @@ class FastGhostDomainManager(CPUDomainManager):
             # compiled module orders the mirrored periodic ghosts
             # differently, which changes no value, only the order of sums).
             yl, yh = self.ymin, self.ymax
-            ya = coords['y']
+            ya = full('y')
             add(np.flatnonzero(yh - ya <= cs), 'y',
                 lambda a: a + 2 * (yh - a), mirrored=True)
             add(np.flatnonzero(ya - yl <= cs), 'y',
                 lambda a: a + -2 * (a - yl), mirrored=True)
-        src = orig[n:]
+        src = full('orig')[n:]
         if len(src) == 0:
             return
         pa.extend(len(src))
@@ -173,9 +176,9 @@ class FastGhostDomainManager(CPUDomainManager):
             else:
                 a2 = arr.reshape(-1, stride)
                 a2[n:] = a2[src]
-        for k, c in coords.items():
-            pa.get_carray(k).get_npy_array()[n:] = c[n:]
-        flip = np.flatnonzero(sign[n:] < 0) + n
+        for k in ('x', 'y'):
+            pa.get_carray(k).get_npy_array()[n:] = full(k)[n:]
+        flip = np.flatnonzero(full('sign')[n:] < 0) + n
         if len(flip):
             v = pa.get_carray('v').get_npy_array()
             v[flip] = v[flip] * -1.0

@@ -136,3 +136,14 @@ def test_long_run_cost_tiny(tmp_path, run):
     assert result['logged']['segments'] == 1
     assert [o['iteration'] for o in result['logged']['outputs']] == [0, 2, 4,
                                                                      6]
+
+
+def test_ghost_cost_tiny(tmp_path):
+    """The ghost benchmark on a few calls: both updates run and the
+    state has ghosts."""
+    import ghost_cost
+    res = ghost_cost.main(['--calls', '2', '--repeat', '1', '--results',
+                           str(tmp_path)])
+    assert set(res['ms_per_update']) == {'pysph', 'vectorised'}
+    assert res['real_and_ghost_particles']['gas'][1] > 0
+    assert (tmp_path / 'ghost_cost_quick.json').exists()
