@@ -80,8 +80,10 @@ class FastGhostDomainManager(CPUDomainManager):
         """PySPH's ``CPUDomainManager.update`` -- cell size, box-wrap,
         periodic ghosts, then mirror ghosts -- with the ghosts made by numpy
         index copies instead of one ``ParticleArray`` per boundary and
-        array.  The ghosts are PySPH's, in PySPH's order, with the same
-        floating-point operations, so the arrays are the same bit for bit
+        array.  The ghosts are PySPH's, with the same floating-point
+        operations, so their values are the same bit for bit, and so is
+        their order except for periodic x with a mirror in y, where PySPH's
+        compiled module orders the mirrored periodic ghosts differently
         (``tests/test_domain.py``).  PySPH's own copying costs about 1.6 ms
         per call at the wet film's quick size whatever the ghost count
         (docs/benchmarks.md).  Other configurations go to PySPH's."""

@@ -62,18 +62,27 @@ STATIC = ['--periodic', '--nx', 16, '--ny', 16, '--dx', 1e-3,
 def test_adaptive_periodic_run_is_unchanged(run, tmp_path, monkeypatch):
     """A periodic run with splits and merges: the same particles, bitwise,
     with PySPH's ghost removal and with the truncation."""
-    fast = run(BoxScene(fname='fast'), tmp_path / 'fast', *STATIC)
-    assert isinstance(fast.domain.manager, domain.FastGhostDomainManager)
+    fast, a, b = _fast_and_stock(run, tmp_path, monkeypatch, testing,
+                                 BoxScene, STATIC)
     assert fast.domain.manager.fallbacks == 0
     assert fast.adaptivity_tool().n_split + fast.adaptivity_tool().n_merge > 0
-    monkeypatch.setattr(testing, 'domain_manager', DomainManager)
-    stock = run(BoxScene(fname='stock'), tmp_path / 'stock', *STATIC)
-    assert not isinstance(stock.domain.manager,
-                          domain.FastGhostDomainManager)
-    a = load(get_files(str(tmp_path / 'fast'), 'fast')[-1])['arrays']
-    b = load(get_files(str(tmp_path / 'stock'), 'stock')[-1])['arrays']
     for name in ('liquid', 'gas'):
         _same(a[name], b[name])
+
+
+def _fast_and_stock(run, tmp_path, monkeypatch, module, cls, args):
+    """Run ``cls`` with this package's domain manager and again with
+    PySPH's (patched into ``module``); returns the first app and both
+    runs' last arrays."""
+    fast = run(cls(fname='w'), tmp_path / 'fast', *args)
+    assert isinstance(fast.domain.manager, domain.FastGhostDomainManager)
+    monkeypatch.setattr(module, 'domain_manager', DomainManager)
+    stock = run(cls(fname='w'), tmp_path / 'stock', *args)
+    assert not isinstance(stock.domain.manager,
+                          domain.FastGhostDomainManager)
+    last = [load(get_files(str(tmp_path / d), 'w')[-1])['arrays']
+            for d in ('fast', 'stock')]
+    return fast, last[0], last[1]
 
 
 CONFIGS = [dict(periodic_in_x=True), dict(periodic_in_y=True),
@@ -143,14 +152,8 @@ def test_wet_film_run_is_unchanged_by_the_vectorised_ghosts(run, tmp_path,
     args = ['--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas',
             1.2, '--tf', 1, '--max-steps', 60, '--pfreq', 60, '--no-monitor',
             '--sort-gids']
-    fast = run(SmallWet(fname='w'), tmp_path / 'fast', *args)
-    assert isinstance(fast.domain.manager, domain.FastGhostDomainManager)
-    monkeypatch.setattr(drop, 'domain_manager', DomainManager)
-    stock = run(SmallWet(fname='w'), tmp_path / 'stock', *args)
-    assert not isinstance(stock.domain.manager,
-                          domain.FastGhostDomainManager)
-    a = load(get_files(str(tmp_path / 'fast'), 'w')[-1])['arrays']
-    b = load(get_files(str(tmp_path / 'stock'), 'w')[-1])['arrays']
+    _, a, b = _fast_and_stock(run, tmp_path, monkeypatch, drop, SmallWet,
+                              args)
     for name in ('liquid', 'gas'):
         for prop in ('x', 'y', 'u', 'v', 'rho', 'h', 'm'):
             assert np.array_equal(a[name].get(prop), b[name].get(prop)), \
