@@ -21,11 +21,18 @@ point is at least ``radius_scale * max(h_i, h_cell)`` away.  It returns
 the same neighbours as ``LinkedListNNPS``: every j with ``|x_ij| <
 radius_scale * max(h_i, h_j)`` (the symmetric support of the scheme).
 
+A coarse particle's reach spans many fine cells, and for a source array
+that fills little of the domain (the wall, or the liquid seen from the
+far gas) most of them are empty.  In 2D, per source array, a summed-area
+table of the cell counts answers "is any source particle in this block
+of cells?" with four lookups: the search returns at once when its whole
+block is empty and skips each empty column of cells.
+
 Compiled at first use with compyle, like PySPH's equations, and cached in
 ``~/.pysph/source``; see :mod:`pysph_adaptive.nnps`.
 """
 from libc.math cimport ceil
-from cyarray.carray cimport DoubleArray, UIntArray
+from cyarray.carray cimport DoubleArray, IntArray, UIntArray
 from pysph.base.nnps_base cimport (NNPSParticleArrayWrapper,
                                    find_cell_id_raw, get_valid_cell_index,
                                    norm2, UINT_MAX)
@@ -49,11 +56,14 @@ cdef class FineCellNNPS(LinkedListNNPS):
 
     cdef public list cell_hmaxs      # per array: max h in each cell
     cdef public list window_hmaxs    # per array: max h within reach of a cell
+    cdef public list cell_counts     # per array: particles in each cell
+    cdef public list count_tables    # per array, 2D: summed-area table
     cdef public DoubleArray array_hmax   # per array: max h
     cdef public int max_divisions    # most cells per side of PySPH's cell
     cdef public int divisions        # cells per side of PySPH's cell, now
     cdef public double divided_cell  # the cell size set by the last update
     cdef DoubleArray cur_hmax, cur_window
+    cdef IntArray cur_table
     cdef double cur_src_hmax
 
     def __init__(self, int dim, list particles, double radius_scale=2.0,
@@ -68,6 +78,8 @@ cdef class FineCellNNPS(LinkedListNNPS):
         self.divided_cell = -1.0
         self.cell_hmaxs = [DoubleArray() for i in range(len(particles))]
         self.window_hmaxs = [DoubleArray() for i in range(len(particles))]
+        self.cell_counts = [IntArray() for i in range(len(particles))]
+        self.count_tables = [IntArray() for i in range(len(particles))]
         self.array_hmax = DoubleArray(len(particles))
         LinkedListNNPS.__init__(self, dim, particles, radius_scale,
                                 ghost_layers, domain, fixed_h, cache,
@@ -95,11 +107,15 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef int i
         cdef long c
         cdef DoubleArray hm
+        cdef IntArray cnt
         for i in range(self.narrays):
             hm = self.cell_hmaxs[i]
             hm.resize(self.n_cells)
+            cnt = self.cell_counts[i]
+            cnt.resize(self.n_cells)
             for c in range(self.n_cells):
                 hm.data[c] = 0.0
+                cnt.data[c] = 0
             (<DoubleArray>self.window_hmaxs[i]).resize(self.n_cells)
             self.array_hmax.data[i] = 0.0
 
@@ -114,6 +130,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef double* h = pa.h.data
         cdef double* xmin = self.xmin.data
         cdef double* hm = (<DoubleArray>self.cell_hmaxs[pa_index]).data
+        cdef int* cnt = (<IntArray>self.cell_counts[pa_index]).data
         cdef double cs = self.cell_size
         cdef double hmax = self.array_hmax.data[pa_index]
         cdef int cx, cy, cz
@@ -125,12 +142,42 @@ cdef class FineCellNNPS(LinkedListNNPS):
                              cs, &cx, &cy, &cz)
             c = get_valid_cell_index(cx, cy, cz, self.ncells_per_dim.data,
                                      self.dim, self.n_cells)
-            if c > -1 and h[i] > hm[c]:
-                hm[c] = h[i]
+            if c > -1:
+                cnt[c] += 1
+                if h[i] > hm[c]:
+                    hm[c] = h[i]
             if h[i] > hmax:
                 hmax = h[i]
         self.array_hmax.data[pa_index] = hmax
         self._window_max(pa_index)
+        self._count_table(pa_index)
+
+    @cython.boundscheck(False)
+    @cython.wraparound(False)
+    cdef _count_table(self, int pa_index):
+        """In 2D (and 1D), ``T[(iy + 1) * (ncx + 1) + ix + 1]``: the number
+        of this array's particles in the cells (0..ix, 0..iy), so that any
+        block of cells is counted with four lookups (:meth:`_block_count`).
+        Left empty in 3D, where the search does not use it."""
+        cdef IntArray table = self.count_tables[pa_index]
+        if self.dim > 2:
+            table.resize(0)
+            return
+        cdef int* cnt = (<IntArray>self.cell_counts[pa_index]).data
+        cdef int ncx = self.ncells_per_dim.data[0]
+        cdef int ncy = self.ncells_per_dim.data[1] if self.dim > 1 else 1
+        cdef int w = ncx + 1
+        cdef int ix, iy, row
+        table.resize(w * (ncy + 1))
+        cdef int* t = table.data
+        for ix in range(w):
+            t[ix] = 0
+        for iy in range(ncy):
+            row = 0
+            t[(iy + 1) * w] = 0
+            for ix in range(ncx):
+                row += cnt[iy * ncx + ix]
+                t[(iy + 1) * w + ix + 1] = t[iy * w + ix + 1] + row
 
     @cython.boundscheck(False)
     @cython.wraparound(False)
@@ -178,6 +225,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
         LinkedListNNPS.set_context(self, src_index, dst_index)
         self.cur_hmax = self.cell_hmaxs[src_index]
         self.cur_window = self.window_hmaxs[src_index]
+        self.cur_table = self.count_tables[src_index]
         self.cur_src_hmax = self.array_hmax.data[src_index]
 
     @cython.boundscheck(False)
@@ -206,7 +254,9 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef double hi = self.dst.h.data[d_idx]
         cdef double hi2 = rs * rs * hi * hi
         cdef double hj2, xij2, gx, gy, gz, hc, reach_h
-        cdef int cx, cy, cz, ix, iy, iz, reach, ry, rz
+        cdef int cx, cy, cz, ix, iy, iz, reach, ry, rz, x0, x1, y0, y1, w
+        cdef int* t = NULL
+        cdef bint use_table
         cdef long cell, orig_length = nbrs.length
         cdef unsigned int j
 
@@ -221,13 +271,28 @@ cdef class FineCellNNPS(LinkedListNNPS):
         reach = <int>ceil(rs * reach_h / cs)
         ry = reach if dim > 1 else 0
         rz = reach if dim > 2 else 0
-        for ix in range(cx - reach, cx + reach + 1):
-            if ix < 0 or ix >= ncd[0]:
+        # The block of cells searched, clipped to the grid; in 2D, with the
+        # summed-area table, return if it holds no source particle.
+        x0 = cx - reach if cx - reach > 0 else 0
+        x1 = cx + reach if cx + reach < ncd[0] - 1 else ncd[0] - 1
+        y0 = cy - ry if cy - ry > 0 else 0
+        y1 = cy + ry if cy + ry < ncd[1] - 1 else ncd[1] - 1
+        if x0 > x1 or y0 > y1:
+            return
+        use_table = dim < 3
+        if use_table:
+            t = self.cur_table.data
+            w = ncd[0] + 1
+            if (t[(y1 + 1) * w + x1 + 1] - t[y0 * w + x1 + 1]
+                    - t[(y1 + 1) * w + x0] + t[y0 * w + x0]) == 0:
+                return
+        for ix in range(x0, x1 + 1):
+            # Skip an empty column of the block.
+            if use_table and (t[(y1 + 1) * w + ix + 1] - t[y0 * w + ix + 1]
+                              - t[(y1 + 1) * w + ix] + t[y0 * w + ix]) == 0:
                 continue
             gx = _gap(x, xmin[0] + ix * cs, cs)
-            for iy in range(cy - ry, cy + ry + 1):
-                if iy < 0 or iy >= ncd[1]:
-                    continue
+            for iy in range(y0, y1 + 1):
                 gy = _gap(y, xmin[1] + iy * cs, cs) if dim > 1 else 0.0
                 for iz in range(cz - rz, cz + rz + 1):
                     cell = get_valid_cell_index(ix, iy, iz, ncd, dim,
