@@ -479,7 +479,13 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
     \approx 0.71 s` of a lattice point, so ``fill_gap = 0.75`` adds
     nothing where the finer lattice has no hole.  Such a point starts a
     little coarse for its band; the tool splits it if its mass ratio
-    exceeds gamma_s.
+    exceeds gamma_s.  A filling point must also be ``fill_gap`` times the
+    mean of its spacing and the finest one away from ``interface_points``
+    (the other phase at the finest spacing).  Without that check, where the
+    interface height is not a whole number of coarse spacings, a coarse
+    row fell just short of the interface: in the dam break's 18 mm shallow
+    layer at 4 mm, liquid 0.2 mm below the gas, and gas at 384 m/s after
+    one step.
 
     Returns ``(points, spacing)``; masses are then
     :math:`\rho_r \Delta s^d`.
@@ -487,6 +493,7 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
     lo = np.asarray(lo, float)[:dim]
     hi = np.asarray(hi, float)[:dim]
     pts_all, ds_all = [], []
+    ds_finest = spec.spacings()[0]
     for k, ds in enumerate(spec.spacings()):
         n = np.maximum(np.round((hi - lo) / ds).astype(int), 1)
         step = (hi - lo) / n
@@ -498,15 +505,17 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
             continue
         d = interface_distance(grid, interface_points, box)
         band = band_index(d, spec)
-        grid, own = grid[band <= k], band[band <= k] == k
+        keep = band <= k
+        grid, own, d = grid[keep], band[keep] == k, d[keep]
         ds_k = float(np.prod(step)) ** (1.0 / dim)
         placed = np.concatenate(pts_all) if pts_all else np.zeros((0, dim))
         if len(placed) and len(grid):
             (g, q), boxsize = box.trees_coords(grid, placed)
             gap, nearest = cKDTree(q, boxsize=boxsize).query(g, k=1)
             mean = 0.5 * (ds_k + np.concatenate(ds_all)[nearest])
+            clear_of_other = d >= fill_gap * 0.5 * (ds_k + ds_finest)
             grid = grid[np.where(own, gap >= min_gap * mean,
-                                 gap >= fill_gap * mean)]
+                                 (gap >= fill_gap * mean) & clear_of_other)]
         else:
             grid = grid[own]
         pts_all.append(grid)
@@ -519,6 +528,13 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
 # ---------------------------------------------------------------------------
 # The tool
 # ---------------------------------------------------------------------------
+#: The parts of :class:`AdaptiveResolution`'s work timed in ``part_times``:
+#: the band refresh (Eq. 19), the split and merge criteria (Eqs. 21-22),
+#: splitting, the merge-pair search, merging, and the neighbour-search
+#: rebuild after an event.
+TOOL_PARTS = ('bands', 'check', 'split', 'merge_search', 'merge', 'rebuild')
+
+
 class AdaptiveResolution(Tool):
     r"""Post-step tool that adapts the particle resolution (Sec. 3).
 
@@ -591,6 +607,8 @@ class AdaptiveResolution(Tool):
         self.n_split = 0
         self.n_merge = 0
         self.tool_time = 0.0
+        # Wall time (s) of each part of the tool, for a run's summary.
+        self.part_times = dict.fromkeys(TOOL_PARTS, 0.0)
         self._loop_start = None
         self._loop_last = None
         self.event_history = []
@@ -604,6 +622,12 @@ class AdaptiveResolution(Tool):
                     solver.count if solver is not None else 0)
 
     # -- helpers ------------------------------------------------------------
+    def _timed(self, part, t0):
+        """Add the time since ``t0`` to ``part``; return the time now."""
+        t = time.perf_counter()
+        self.part_times[part] += t - t0
+        return t
+
     def _positions(self, pa):
         return np.column_stack([pa.get(c) for c in POSITION_PROPS[:self.dim]])
 
@@ -627,12 +651,15 @@ class AdaptiveResolution(Tool):
     def adapt(self):
         """One split pass and ``merge_passes`` merge passes per adaptive
         phase; returns the number of events.  Ghost particles are dropped
-        from an array before it is edited; the caller rebuilds them."""
+        from an array before it is edited; the caller rebuilds them.
+        The time of each part goes to ``part_times``."""
         events = 0
+        t = time.perf_counter()
         for name, spec in self.specs.items():
             pa = self.arrays[name]
             mr = reference_mass(self.rho_ref[name], pa.ds_ref, self.dim)
             to_split = np.flatnonzero(pa.m / mr > spec.gamma_s)  # Eq. (21)
+            t = self._timed('check', t)
             if len(to_split):
                 self._drop_ghosts(pa)
                 props = {k: pa.get_carray(k).get_npy_array()
@@ -643,13 +670,16 @@ class AdaptiveResolution(Tool):
                 pa.add_particles(**new)
                 self.n_split += len(to_split)
                 events += len(to_split)
+                t = self._timed('split', t)
             for _ in range(self.merge_passes):
                 mr = reference_mass(self.rho_ref[name], pa.ds_ref, self.dim)
                 cand = pa.m / mr < spec.gamma_m                  # Eq. (22)
+                t = self._timed('check', t)
                 if cand.sum() < 2:
                     break
                 keep, drop = merge_pairs(self._positions(pa), pa.h, pa.uid,
                                          cand, self.box)
+                t = self._timed('merge_search', t)
                 if not len(keep):
                     break
                 self._drop_ghosts(pa)
@@ -659,6 +689,7 @@ class AdaptiveResolution(Tool):
                 pa.remove_particles(drop)
                 self.n_merge += len(keep)
                 events += len(keep)
+                t = self._timed('merge', t)
         return events
 
     def rebuild_nnps(self):
@@ -720,11 +751,14 @@ class AdaptiveResolution(Tool):
         step = solver.count + 1          # steps done, after this one
         if step % self.band_every == 0:
             self.update_bands()
+            self._timed('bands', t0)
         events = 0
         if step % self.adapt_every == 0:
             events = self.adapt()
             if events:
+                t = time.perf_counter()
                 self.rebuild_nnps()
+                self._timed('rebuild', t)
         self.event_history.append((step, events))
         self._loop_last = time.perf_counter()
         self.tool_time += self._loop_last - t0

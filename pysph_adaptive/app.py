@@ -665,7 +665,8 @@ class TwoPhaseApplication(Application):
             self.summary['monitor_extremes'] = mon.extremes
         if tool is not None:
             self.summary.update(splits=tool.n_split, merges=tool.n_merge,
-                                adaptivity_share=tool.share)
+                                adaptivity_share=tool.share,
+                                adaptivity_times=dict(tool.part_times))
         print('pysph_adaptive: %s done: t = %.4g s, %d steps, particles %s, '
               'wall time %.1f s%s' % (self.__class__.__name__, self.solver.t,
                                       self.solver.count, counts,

@@ -61,6 +61,13 @@ def test_column_collapse_adaptive_conserves_and_uses_fewer_particles(
               '--band-every', 20)
     tool = app.adaptivity_tool()
     assert tool.n_split + tool.n_merge > 10
+    # The timed parts cover the tool's time (the rest: the event record).
+    parts = app.summary['adaptivity_times']
+    assert set(parts) == {'bands', 'check', 'split', 'merge_search', 'merge',
+                          'rebuild'}
+    assert all(parts[k] > 0 for k in ('bands', 'check', 'rebuild'))
+    assert parts['split'] > 0 or parts['merge'] > 0
+    assert 0.9 * tool.tool_time < sum(parts.values()) <= tool.tool_time
     files = get_files(str(tmp_path), 'col')
     first, last = (load(f)['arrays'] for f in (files[0], files[-1]))
     t0, t1 = phase_totals(first), phase_totals(last)

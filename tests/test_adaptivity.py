@@ -408,3 +408,24 @@ def test_adaptive_lattice_leaves_no_hole_at_band_edges(cr, offset):
     # and no particle lands on another one
     pair = cKDTree(pts).query(pts, k=2)
     assert np.all(pair[0][:, 1] >= 0.6 * ds.min())
+
+
+@pytest.mark.parametrize('cr', [1.05, 1.1, 1.2])
+def test_adaptive_lattice_keeps_clear_of_the_other_phase(cr):
+    """The dam break's 18 mm shallow layer at 4 mm (both phases adaptive):
+    the depth is not a whole number of coarse spacings, and a coarse row
+    filling a hole below the interface landed 0.2 mm under the gas (gas at
+    384 m/s after one step).  No liquid particle may start closer to a gas
+    particle than the two lattices' own minimum gap."""
+    from pysph_adaptive.layout import phase_points
+    dx = 0.004
+    specs = {ph: AdaptivePhase(ds_min=dx, ds_max=4 * dx, cr=cr)
+             for ph in ('liquid', 'gas')}
+    box = Box(2, lo=(0, 0), hi=(0.4, 0.12))
+    layout, _ = phase_points((0, 0), (0.4, 0.12), dx,
+                             lambda q: np.ones(len(q), bool),
+                             lambda q: q[:, 1] < 0.018, specs, box)
+    (liq, ds_l), (gas, ds_g) = layout['liquid'], layout['gas']
+    assert len(liq) and len(gas) and ds_g.max() > dx
+    gap, _ = cKDTree(gas).query(liq, k=1)
+    assert gap.min() >= 0.6 * dx, gap.min()
