@@ -540,9 +540,10 @@ class AdaptiveResolution(Tool):
 
     Every ``band_every`` steps (paper: 200) it refreshes each adaptive
     particle's reference spacing ``ds_ref`` from its distance to the
-    interface (Eq. 19); every ``adapt_every`` steps it splits (Eq. 21) and
-    merges (Eq. 22) against the reference mass (Eq. 20), then rebuilds the
-    neighbour search (``update_domain()``, ``update()``).  Non-adaptive
+    interface (Eq. 19); every ``adapt_every`` steps it splits (Eq. 21), and
+    every ``merge_every`` of those steps it also merges (Eq. 22), against
+    the reference mass (Eq. 20); after an event it rebuilds the neighbour
+    search (``update_domain()``, ``update()``).  Non-adaptive
     phases keep their particles; their ``ds_ref`` is their own spacing.
 
     It records particle counts per phase and per band, the relative
@@ -563,6 +564,15 @@ class AdaptiveResolution(Tool):
         Periodicity of the domain.
     band_every, adapt_every : int
         Intervals (steps) of the band refresh and of split/merge.
+    merge_every : int
+        Merge only on every ``merge_every``-th adaptation (1: every one).
+        The paper does not say how often it splits and merges.  Splitting
+        refines where accuracy needs it, so it is checked at every
+        adaptation; merging only coarsens.  Some merge candidates persist
+        for thousands of steps without a mutual partner, and the pair
+        search for them was 89 % of the tool's time in the quick wet film
+        at C_r = 1.1 (37 of 42 s over 7,531 steps, ``part_times``).  In
+        ten steps a particle moves about 0.03 of its spacing there.
     merge_passes : int
         Merge passes per adaptation (a candidate whose nearest candidate
         merged elsewhere may pair in the next pass).
@@ -578,12 +588,14 @@ class AdaptiveResolution(Tool):
     """
 
     def __init__(self, app, specs, rho_ref, dim, box, band_every=200,
-                 adapt_every=1, merge_passes=2, n_reference=None,
+                 adapt_every=1, merge_every=1, merge_passes=2,
+                 n_reference=None,
                  record_every=None, fname='results.npz', initial_refresh=True):
         for ph, spec in specs.items():
             spec.validate(ph)
         for name, val in (('band_every', band_every),
                           ('adapt_every', adapt_every),
+                          ('merge_every', merge_every),
                           ('merge_passes', merge_passes)):
             _check(int(val) == val and val >= 1, "%s must be an integer >= "
                    "1, got %r" % (name, val))
@@ -594,6 +606,7 @@ class AdaptiveResolution(Tool):
         self.box = box
         self.band_every = int(band_every)
         self.adapt_every = int(adapt_every)
+        self.merge_every = int(merge_every)
         self.merge_passes = int(merge_passes)
         self.n_reference = dict(n_reference or {})
         _check(record_every is None or (int(record_every) == record_every
@@ -611,7 +624,8 @@ class AdaptiveResolution(Tool):
         self.part_times = dict.fromkeys(TOOL_PARTS, 0.0)
         self._loop_start = None
         self._loop_last = None
-        self.event_history = []
+        self.event_history = []          # (step, splits + merges)
+        self.merge_history = []          # (step, merges), steps with merges
         self.records = []
         uids = [pa.uid for pa in self.arrays.values() if len(pa.uid)]
         self.next_uid = int(max(u.max() for u in uids)) + 1 if uids else 0
@@ -648,9 +662,9 @@ class AdaptiveResolution(Tool):
             else:
                 pa.ds_ref[:] = (pa.m / self.rho_ref[name]) ** (1.0 / self.dim)
 
-    def adapt(self):
-        """One split pass and ``merge_passes`` merge passes per adaptive
-        phase; returns the number of events.  Ghost particles are dropped
+    def adapt(self, with_merges=True):
+        """One split pass and (if ``with_merges``) ``merge_passes`` merge
+        passes per adaptive phase; returns the number of events.  Ghost particles are dropped
         from an array before it is edited; the caller rebuilds them.
         The time of each part goes to ``part_times``."""
         events = 0
@@ -671,7 +685,7 @@ class AdaptiveResolution(Tool):
                 self.n_split += len(to_split)
                 events += len(to_split)
                 t = self._timed('split', t)
-            for _ in range(self.merge_passes):
+            for _ in range(self.merge_passes if with_merges else 0):
                 mr = reference_mass(self.rho_ref[name], pa.ds_ref, self.dim)
                 cand = pa.m / mr < spec.gamma_m                  # Eq. (22)
                 t = self._timed('check', t)
@@ -754,7 +768,11 @@ class AdaptiveResolution(Tool):
             self._timed('bands', t0)
         events = 0
         if step % self.adapt_every == 0:
-            events = self.adapt()
+            merges = self.n_merge
+            events = self.adapt(
+                with_merges=step % (self.adapt_every * self.merge_every) == 0)
+            if self.n_merge > merges:
+                self.merge_history.append((step, self.n_merge - merges))
             if events:
                 t = time.perf_counter()
                 self.rebuild_nnps()

@@ -173,6 +173,11 @@ class TwoPhaseApplication(Application):
         group.add_argument('--adapt-every', type=int, default=1,
                            dest='adapt_every', help='Steps between '
                            'split/merge passes (default 1).')
+        group.add_argument('--merge-every', type=int, default=10,
+                           dest='merge_every', help='Merge on every '
+                           'N-th split/merge pass, an integer >= 1 '
+                           '(default %(default)s; 1: every pass).  '
+                           'Splitting is checked at every pass.')
         group.add_argument('--nnps-cells', choices=('fine', 'coarsest'),
                            default='fine', dest='nnps_cells',
                            help='Cells of the default linked-list '
@@ -244,7 +249,7 @@ class TwoPhaseApplication(Application):
                 n_ref=o.n_ref, cfl=o.cfl_acoustic,
                 continuity_across=o.continuity_across,
                 band_every=o.band_every, adapt_every=o.adapt_every,
-                interface_eps=o.interface_eps,
+                merge_every=o.merge_every, interface_eps=o.interface_eps,
                 neighbour_count=o.neighbour_count,
                 momentum_pressure=o.momentum_pressure,
                 cross_phase_pressure=o.cross_phase_pressure,

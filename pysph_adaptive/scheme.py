@@ -161,6 +161,10 @@ class YangKongScheme(Scheme):
     band_every, adapt_every : int
         Steps between reference-spacing refreshes (paper: 200) and between
         split/merge passes (default 1) when a phase adapts.
+    merge_every : int
+        Merge on every ``merge_every``-th split/merge pass (default 1; the
+        scenes use 10, see
+        :class:`~pysph_adaptive.adaptivity.AdaptiveResolution`).
     shift_coeff : float
         Particle-shifting strength A >= 0 of
         :class:`~pysph_adaptive.equations.ParticleShift` (not in the
@@ -176,7 +180,8 @@ class YangKongScheme(Scheme):
     def __init__(self, effects, phase_props, dim=2, p_ref=1.0e4, chi=0.05,
                  zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
                  cfl_visc=0.125, continuity_across='lighter',
-                 band_every=200, adapt_every=1, interface_eps=0.0,
+                 band_every=200, adapt_every=1, merge_every=1,
+                 interface_eps=0.0,
                  neighbour_count='count', momentum_pressure='absolute',
                  cross_phase_pressure='signed', shift_coeff=0.0,
                  shift_phases=()):
@@ -196,6 +201,7 @@ class YangKongScheme(Scheme):
         self.continuity_across = continuity_across
         self.band_every = band_every
         self.adapt_every = adapt_every
+        self.merge_every = merge_every
         self.interface_eps = interface_eps
         self.neighbour_count = neighbour_count
         self.momentum_pressure = momentum_pressure
@@ -251,7 +257,7 @@ class YangKongScheme(Scheme):
         for ph in self.shift_phases:
             _check(ph in self.effects.phases, "shift_phases: %r is not a "
                    "phase of this scene %s" % (ph, self.effects.phases))
-        for name in ('band_every', 'adapt_every'):
+        for name in ('band_every', 'adapt_every', 'merge_every'):
             val = getattr(self, name)
             _check(int(val) == val and val >= 1, "%s must be an integer >= 1"
                    " (steps), got %r" % (name, val))
@@ -460,6 +466,7 @@ class YangKongScheme(Scheme):
                          self.phase_props.items()},
                 dim=self.dim, box=Box.from_domain(app.domain, self.dim),
                 band_every=self.band_every, adapt_every=self.adapt_every,
+                merge_every=self.merge_every,
                 n_reference=getattr(app, 'n_reference', None),
                 initial_refresh=getattr(app, '_restart_data', None) is None))
         if self.effects.shepard_every > 0:

@@ -58,9 +58,13 @@ def test_column_collapse_adaptive_conserves_and_uses_fewer_particles(
     # so that merges happen too.
     app = run(BoxScene(fname='col'), tmp_path, *COLUMN, *FINE, '--adaptive',
               '--cr-gas', 1.2, '--gamma-m', 0.7, '--coarsen', 2,
-              '--band-every', 20)
+              '--band-every', 20, '--merge-every', 3)
     tool = app.adaptivity_tool()
     assert tool.n_split + tool.n_merge > 10
+    # Merges only on every third step (--merge-every 3), splits on any.
+    merge_steps = [s for s, n in tool.merge_history]
+    assert len(merge_steps) > 1 and all(s % 3 == 0 for s in merge_steps)
+    assert sum(n for s, n in tool.merge_history) == tool.n_merge
     # The timed parts cover the tool's time (the rest: the event record).
     parts = app.summary['adaptivity_times']
     assert set(parts) == {'bands', 'check', 'split', 'merge_search', 'merge',

@@ -95,6 +95,7 @@ def test_unknown_effect_name_raises():
     (dict(shift_phases=('oil',)), 'shift_phases'),
     (dict(band_every=0), 'band_every'),
     (dict(adapt_every=1.5), 'adapt_every'),
+    (dict(merge_every=0), 'merge_every'),
 ])
 def test_bad_scheme_parameters_raise(kw, match):
     fx = SceneEffects()
