@@ -664,9 +664,9 @@ class AdaptiveResolution(Tool):
 
     def adapt(self, with_merges=True):
         """One split pass and (if ``with_merges``) ``merge_passes`` merge
-        passes per adaptive phase; returns the number of events.  Ghost particles are dropped
-        from an array before it is edited; the caller rebuilds them.
-        The time of each part goes to ``part_times``."""
+        passes per adaptive phase; returns the number of events.  Ghost
+        particles are dropped from an array before it is edited; the caller
+        rebuilds them.  The time of each part goes to ``part_times``."""
         events = 0
         t = time.perf_counter()
         for name, spec in self.specs.items():
