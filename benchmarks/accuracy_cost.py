@@ -203,7 +203,9 @@ def run_one(scene, label, args, out, openmp, pfreq):
         s = tool.series()
         rec.update(splits=int(tool.n_split), merges=int(tool.n_merge),
                    adaptivity_time=float(tool.tool_time),
-                   adaptivity_share=float(tool.share))
+                   adaptivity_share=float(tool.share),
+                   adaptivity_times={k: float(v) for k, v in
+                                     tool.part_times.items()})
         for ph in ('liquid', 'gas'):
             if 'RN_' + ph in s:
                 rn = s['RN_' + ph]
