@@ -10,9 +10,11 @@ from pysph_adaptive.nnps import fine_cell_nnps_class
 
 
 def _arrays(seed, n=3000):
-    """Two arrays in a 1 x 0.5 box: one with h 0.01 on the left half and
+    """Three arrays in a 1 x 0.5 box: one with h 0.01 on the left half and
     0.04 on the right (a 4:1 spacing jump, +-10 %), one with h in
-    [0.02, 0.04]."""
+    [0.02, 0.04], and a sparse one, h 0.01, in a strip along the bottom
+    and a patch at the top right (most cells empty of it: the search's
+    skip of empty blocks and columns)."""
     rng = np.random.default_rng(seed)
     x, y = rng.random(n), 0.5 * rng.random(n)
     h = np.where(x < 0.5, 0.01, 0.04) * (1 + 0.1 * rng.random(n))
@@ -20,7 +22,12 @@ def _arrays(seed, n=3000):
     m = n // 2
     b = get_particle_array(name='b', x=rng.random(m), y=0.5 * rng.random(m),
                            h=0.02 + 0.02 * rng.random(m))
-    return [a, b]
+    k = n // 10
+    cx = np.concatenate([rng.random(k), 0.8 + 0.1 * rng.random(k // 4)])
+    cy = np.concatenate([0.03 * rng.random(k),
+                         0.4 + 0.05 * rng.random(k // 4)])
+    c = get_particle_array(name='c', x=cx, y=cy, h=np.full(len(cx), 0.01))
+    return [a, b, c]
 
 
 def _neighbours(nnps, arrays):
