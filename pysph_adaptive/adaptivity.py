@@ -748,7 +748,8 @@ class AdaptiveResolution(Tool):
     # -- Tool API ---------------------------------------------------------------
     @property
     def loop_time(self):
-        """Wall time from the first to the latest post-step call (s)."""
+        """Wall time from the start of the first step to the end of the
+        latest post-step call (s)."""
         if self._loop_start is None:
             return 0.0
         return self._loop_last - self._loop_start
@@ -757,6 +758,10 @@ class AdaptiveResolution(Tool):
     def share(self):
         """The tool's fraction of the time-stepping wall time."""
         return self.tool_time / self.loop_time if self.loop_time > 0 else 0.0
+
+    def pre_step(self, solver):
+        if self._loop_start is None:
+            self._loop_start = time.perf_counter()
 
     def post_step(self, solver):
         t0 = time.perf_counter()
