@@ -4,6 +4,8 @@ import json
 import os
 import sys
 
+from pysph_adaptive.adaptivity import TOOL_PARTS
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(ROOT, 'benchmarks'))
 
@@ -29,6 +31,10 @@ def test_accuracy_cost_tiny(tmp_path):
     ad = runs['adaptive Cr=1.2']
     assert ad['particle_steps'] < runs['uniform L3']['particle_steps']
     assert 0 < ad['RN_gas']['mean'] < 1
+    # The tool's time, part by part, within its total.
+    parts = ad['adaptivity_times']
+    assert set(parts) == set(TOOL_PARTS) and parts['check'] > 0
+    assert sum(parts.values()) <= ad['adaptivity_time']
     assert 'cpus' in saved['machine']
     assert (tmp_path / 'accuracy_cost_column_tiny.png').exists()
 
