@@ -26,7 +26,7 @@ that fills little of the domain (the wall, or the liquid seen from the
 far gas) most of them are empty.  In 2D, per source array, a summed-area
 table of the cell counts answers "is any source particle in this block
 of cells?" with four lookups: the search returns at once when its whole
-block is empty and skips each empty column of cells.
+block is empty and skips each empty row of cells.
 
 Compiled at first use with compyle, like PySPH's equations, and cached in
 ``~/.pysph/source``; see :mod:`pysph_adaptive.nnps`.
@@ -255,6 +255,8 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef double hi2 = rs * rs * hi * hi
         cdef double hj2, xij2, gx, gy, gz, hc, reach_h
         cdef int cx, cy, cz, ix, iy, iz, reach, ry, rz, x0, x1, y0, y1, w
+        cdef int z0, z1
+        cdef long row
         cdef int* t = NULL
         cdef bint use_table
         cdef long cell, orig_length = nbrs.length
@@ -286,22 +288,25 @@ cdef class FineCellNNPS(LinkedListNNPS):
             if (t[(y1 + 1) * w + x1 + 1] - t[y0 * w + x1 + 1]
                     - t[(y1 + 1) * w + x0] + t[y0 * w + x0]) == 0:
                 return
-        for ix in range(x0, x1 + 1):
-            # Skip an empty column of the block.
-            if use_table and (t[(y1 + 1) * w + ix + 1] - t[y0 * w + ix + 1]
-                              - t[(y1 + 1) * w + ix] + t[y0 * w + ix]) == 0:
-                continue
-            gx = _gap(x, xmin[0] + ix * cs, cs)
+        z0 = cz - rz if cz - rz > 0 else 0
+        z1 = cz + rz if cz + rz < ncd[2] - 1 else ncd[2] - 1
+        # Rows of cells along x, so that consecutive cells are adjacent in
+        # memory (the flattened index is ix + ncx (iy + ncy iz)).
+        for iz in range(z0, z1 + 1):
+            gz = _gap(z, xmin[2] + iz * cs, cs) if dim > 2 else 0.0
             for iy in range(y0, y1 + 1):
+                # Skip an empty row of the block.
+                if use_table and (
+                        t[(iy + 1) * w + x1 + 1] - t[iy * w + x1 + 1]
+                        - t[(iy + 1) * w + x0] + t[iy * w + x0]) == 0:
+                    continue
                 gy = _gap(y, xmin[1] + iy * cs, cs) if dim > 1 else 0.0
-                for iz in range(cz - rz, cz + rz + 1):
-                    cell = get_valid_cell_index(ix, iy, iz, ncd, dim,
-                                                n_cells)
-                    if cell < 0:
-                        continue
+                row = ncd[0] * (iy + ncd[1] * iz)
+                for ix in range(x0, x1 + 1):
+                    cell = row + ix
                     # Skip the cell if none of its particles can reach i.
                     hc = hm[cell] if hm[cell] > hi else hi
-                    gz = _gap(z, xmin[2] + iz * cs, cs) if dim > 2 else 0.0
+                    gx = _gap(x, xmin[0] + ix * cs, cs)
                     if norm2(gx, gy, gz) >= rs * rs * hc * hc:
                         continue
                     j = head[cell]
