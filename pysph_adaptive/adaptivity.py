@@ -572,7 +572,8 @@ class AdaptiveResolution(Tool):
         for thousands of steps without a mutual partner, and the pair
         search for them was 89 % of the tool's time in the quick wet film
         at C_r = 1.1 (37 of 42 s over 7,531 steps, ``part_times``).  In
-        ten steps a particle moves about 0.03 of its spacing there.
+        ten steps (3e-7 s) a particle at the drop's 5 m/s moves 1.6 um,
+        0.03 of the finest spacing there.
     merge_passes : int
         Merge passes per adaptation (a candidate whose nearest candidate
         merged elsewhere may pair in the next pass).
