@@ -157,8 +157,9 @@ cdef class FineCellNNPS(LinkedListNNPS):
     cdef _count_table(self, int pa_index):
         """In 2D (and 1D), ``T[(iy + 1) * (ncx + 1) + ix + 1]``: the number
         of this array's particles in the cells (0..ix, 0..iy), so that any
-        block of cells is counted with four lookups (:meth:`_block_count`).
-        Left empty in 3D, where the search does not use it."""
+        block of cells is counted with four lookups (in
+        ``find_nearest_neighbors``).  Left empty in 3D, where the search
+        does not use it."""
         cdef IntArray table = self.count_tables[pa_index]
         if self.dim > 2:
             table.resize(0)
