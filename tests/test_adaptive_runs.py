@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
+from pysph_adaptive.adaptivity import TOOL_PARTS
 from pysph_adaptive.metrics import grid, liquid_mask, mean_interface_distance
 from pysph_adaptive.testing import BoxScene
 
@@ -67,8 +68,7 @@ def test_column_collapse_adaptive_conserves_and_uses_fewer_particles(
     assert sum(n for s, n in tool.merge_history) == tool.n_merge
     # The timed parts cover the tool's time (the rest: the event record).
     parts = app.summary['adaptivity_times']
-    assert set(parts) == {'bands', 'check', 'split', 'merge_search', 'merge',
-                          'rebuild'}
+    assert set(parts) == set(TOOL_PARTS)
     assert all(parts[k] > 0 for k in ('bands', 'check', 'rebuild'))
     assert parts['split'] > 0 or parts['merge'] > 0
     assert 0.9 * tool.tool_time < sum(parts.values()) <= tool.tool_time
