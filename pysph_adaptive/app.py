@@ -24,6 +24,7 @@ from .scheme import (CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES,
                      MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS,
                      YangKongScheme)
 from .scene import SceneEffects
+from .monitors import MIXING_OPEN_ANGLE
 
 
 #: Default monitor speed limit, in multiples of a scene's reference speed.
@@ -212,6 +213,16 @@ class TwoPhaseApplication(Application):
                            'speed can cause, rho_l c_l U / (rho_g c_g^2), or '
                            '%g if larger).' % (LIQUID_DENSITY_ERROR,
                                                GAS_DENSITY_ERROR))
+        group.add_argument('--mixing-open-angle', type=float,
+                           default=MIXING_OPEN_ANGLE,
+                           dest='mixing_open_angle', metavar='DEG',
+                           help='Monitor: a particle with no particle of '
+                           'its phase within 2h counts as phase mixing '
+                           'when the other phase encloses it, i.e. no '
+                           'side wider than this angle (degrees, in (0, '
+                           '360]; 360 counts every isolated particle) is '
+                           'free of it (default %(default)s; a lamella '
+                           'tip on a wall is open on the wall side).')
         group.add_argument('--paper', action='store_true', dest='paper',
                            help="The paper's resolution and end time (%s); "
                            "options given explicitly win." % (
@@ -242,7 +253,7 @@ class TwoPhaseApplication(Application):
             o = self.options
             from .monitors import check_settings
             check_settings(o.max_speed, self.max_density_error(),
-                           o.monitor_every)
+                           o.monitor_every, o.mixing_open_angle)
             self.scheme.configure(
                 effects=self.effects, phase_props=self.phase_props,
                 p_ref=o.p_ref, chi=o.chi, zeta=o.zeta, eps=o.rep_eps,
@@ -506,7 +517,8 @@ class TwoPhaseApplication(Application):
                 {ph: tol[ph] for ph in self.phase_props},
                 max_speed, bounds=self.fluid_bounds(),
                 every=o.monitor_every, dim=self.scheme.dim,
-                margin=0.5 * getattr(self, 'dx', 0.0)))
+                margin=0.5 * getattr(self, 'dx', 0.0),
+                mixing_open_angle=o.mixing_open_angle))
         return tools
 
     def stability_monitor(self):

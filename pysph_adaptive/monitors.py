@@ -8,9 +8,15 @@ scene).  Every ``every`` steps (default: each output step) it checks
 * the maximum speed against ``max_speed`` (m/s);
 * fluid particles outside the domain box ``bounds`` (this also catches
   particles that crossed a bottom or side wall placed at the box edge);
-* phase mixing: the fraction of a phase's particles with no particle of
-  their own phase inside their support :math:`2h` (a liquid particle
-  alone in the gas or a gas particle trapped in the liquid);
+* phase mixing: the fraction of a phase's particles that are *isolated*
+  (no particle of their own phase inside their support :math:`2h`) and
+  *enclosed* by the other phase (in 2D, no side open wider than
+  ``mixing_open_angle`` without an other-phase particle within 2h): a
+  liquid particle alone in the bulk of the gas or a gas particle trapped
+  in the liquid.  A particle isolated at an edge (a lamella tip on a
+  wall, a particle against a body) is recorded
+  (``max_isolated_fraction``) but is not mixing.  In 3D every isolated
+  particle counts;
 * total mass per phase, against its initial value (relative ``1e-10``);
 * the particle count per phase within ``count_bounds`` times its
   initial count.
@@ -41,10 +47,22 @@ EXIT_STATUS = 3
 
 CHECKED_PROPS = ('x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h')
 
+#: Default widest open angle (degrees) below which an isolated particle
+#: counts as enclosed by the other phase (:func:`widest_open_angle`).  In
+#: the bulk of a phase the widest angle without a neighbour within 2h is a
+#: few tens of degrees; at a flat wall or a free edge it is 180 or more.
+#: 120 lies between; the three dry-wall tips that were isolated had 166,
+#: 173 and 178 degrees (docs/stability.md).
+MIXING_OPEN_ANGLE = 120.0
 
-def check_settings(max_speed, max_density_error, every):
+
+def check_settings(max_speed, max_density_error, every,
+                   mixing_open_angle=MIXING_OPEN_ANGLE):
     """Validate monitor limits (before any compile); raises ``ValueError``
     naming the option.  ``max_speed`` may be ``None`` (scene default)."""
+    _check(0 < mixing_open_angle <= 360,
+           "mixing-open-angle must be in (0, 360] degrees, got %r"
+           % (mixing_open_angle,))
     _check(max_speed is None or max_speed > 0,
            "max-speed must be > 0 m/s, got %r" % (max_speed,))
     for ph, tol in max_density_error.items():
@@ -53,6 +71,53 @@ def check_settings(max_speed, max_density_error, every):
     _check(every is None or (int(every) == every and every >= 1),
            "monitor-every must be an integer >= 1 (steps), got %r"
            % (every,))
+
+
+def widest_open_angle(pos, reach, other, k=24):
+    """The widest angle (degrees) around each point in ``pos`` (2D) with no
+    point of ``other`` within ``reach``.
+
+    It tells a particle *enclosed* by another phase (a liquid particle in
+    the bulk of the gas: its other-phase neighbours surround it, and the
+    widest open angle is a few tens of degrees) from one at an edge of the
+    other phase (a lamella tip on a wall or a particle against a body: the
+    side towards the wall is open, 180 degrees or more).  A point with no
+    other point within reach gets 360.  Vectorised over the points; ``k``
+    other points at most are considered per point.
+
+    Parameters
+    ----------
+    pos : (n, 2) array
+    reach : (n,) array, the search radius per point.
+    other : (m, 2) array
+    """
+    n = len(pos)
+    if n == 0:
+        return np.zeros(0)
+    if len(other) == 0:
+        return np.full(n, 360.0)
+    k = min(k, len(other))
+    d, j = cKDTree(other).query(pos, k=k,
+                                distance_upper_bound=float(np.max(reach)))
+    d, j = d.reshape(n, k), j.reshape(n, k)
+    near = d <= reach[:, None]
+    jj = np.where(near, j, 0)
+    ang = np.arctan2(other[jj, 1] - pos[:, 1:2], other[jj, 0] - pos[:, 0:1])
+    # Far points sort last (4 pi is beyond every angle); their steps are
+    # masked below.
+    ang = np.sort(np.where(near, ang, 4 * np.pi), axis=1)
+    count = near.sum(axis=1)
+    rows = np.arange(n)
+    first = ang[:, 0]
+    last = ang[rows, np.maximum(count - 1, 0)]
+    steps = np.diff(ang, axis=1)
+    # Gaps between consecutive near points only.
+    valid = np.arange(k - 1)[None, :] < (count - 1)[:, None]
+    inner = np.where(valid, steps, 0.0).max(axis=1) if k > 1 else \
+        np.zeros(n)
+    wrap = first + 2 * np.pi - last
+    gap = np.degrees(np.maximum(inner, wrap))
+    return np.where(count > 0, gap, 360.0)
 
 
 class StabilityViolation(SystemExit):
@@ -86,8 +151,12 @@ class StabilityMonitor(Tool):
         an open or periodic side); a margin of one coarse spacing is
         allowed.
     max_mixed_fraction : float
-        Allowed fraction of a phase's particles isolated in the other
-        phase, in [0, 1].
+        Allowed fraction of a phase's particles isolated in, and enclosed
+        by, the other phase, in [0, 1].
+    mixing_open_angle : float
+        An isolated particle counts as enclosed when its widest open angle
+        (:func:`widest_open_angle`) is below this, degrees in (0, 360];
+        360 counts every isolated particle.
     count_bounds : tuple
         ``(low, high)`` factors on each phase's initial count.
     every : int or None
@@ -104,9 +173,11 @@ class StabilityMonitor(Tool):
     def __init__(self, app, rho_ref, max_density_error, max_speed,
                  bounds=None, max_mixed_fraction=0.02,
                  count_bounds=(0.05, 20.0), every=None, dim=2,
-                 margin=0.0, bulk_neighbours=14.0):
+                 margin=0.0, bulk_neighbours=14.0,
+                 mixing_open_angle=MIXING_OPEN_ANGLE):
         _check(max_speed is not None, "max_speed must be given (m/s)")
-        check_settings(max_speed, max_density_error, every)
+        check_settings(max_speed, max_density_error, every,
+                       mixing_open_angle)
         _check(0 <= max_mixed_fraction <= 1, "max_mixed_fraction must be in "
                "[0, 1], got %r" % (max_mixed_fraction,))
         self.app = app
@@ -116,6 +187,7 @@ class StabilityMonitor(Tool):
         self.bounds = bounds
         self.margin = margin
         self.max_mixed_fraction = max_mixed_fraction
+        self.mixing_open_angle = float(mixing_open_angle)
         self.count_bounds = count_bounds
         self.every = every
         self.dim = dim
@@ -192,15 +264,26 @@ class StabilityMonitor(Tool):
             pos = self._pos(pa)
             d, _ = cKDTree(pos).query(pos, k=2)
             alone = d[:, 1] > 2.0 * pa.h
-            frac = alone.mean()
-            self._extreme(pa.name, 'max_isolated_fraction', frac)
+            self._extreme(pa.name, 'max_isolated_fraction', alone.mean())
+            mixed = alone.copy()
+            if self.dim == 2 and self.mixing_open_angle < 360 and \
+                    alone.any():
+                other = np.concatenate([
+                    self._pos(o) for o in self.fluids if o is not pa])
+                idx = np.flatnonzero(alone)
+                gap = widest_open_angle(pos[idx], 2.0 * pa.h[idx], other)
+                mixed[idx] = gap < self.mixing_open_angle
+            frac = mixed.mean()
+            self._extreme(pa.name, 'max_mixed_fraction', frac)
             if frac > self.max_mixed_fraction:
                 return self._report(
                     'phase mixing: %.2g%% of %s particles have no %s '
-                    'neighbour within 2h (allowed %.2g%%)'
-                    % (100 * frac, pa.name, pa.name,
-                       100 * self.max_mixed_fraction), pa,
-                    np.flatnonzero(alone))
+                    'neighbour within 2h and are enclosed by the other '
+                    'phase (no side open wider than %g degrees; allowed '
+                    '%.2g%%)' % (100 * frac, pa.name, pa.name,
+                                 self.mixing_open_angle,
+                                 100 * self.max_mixed_fraction), pa,
+                    np.flatnonzero(mixed))
         return None
 
     def _pos(self, pa):

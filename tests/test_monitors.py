@@ -54,6 +54,8 @@ def test_violation_stops_with_report_and_last_good_state(run, tmp_path):
     (['--max-speed', '-1'], 'max-speed'),
     (['--max-density-error', '0', '1'], 'max-density-error'),
     (['--monitor-every', '0'], 'monitor-every'),
+    (['--mixing-open-angle', '0'], 'mixing-open-angle'),
+    (['--mixing-open-angle', '400'], 'mixing-open-angle'),
 ])
 def test_bad_monitor_settings(run, tmp_path, capsys, args, word):
     with pytest.raises(SystemExit) as exc:
@@ -128,3 +130,64 @@ def test_an_error_inside_a_step_stops_cleanly(run, tmp_path, capsys):
                              '.hdf5'))
     assert np.all(np.isfinite(data['arrays']['liquid'].get('x')))
     assert 'the time step failed' in capsys.readouterr().out
+
+
+def _lattice(x0, x1, y0, y1, dx):
+    x, y = np.mgrid[x0 + dx / 2:x1:dx, y0 + dx / 2:y1:dx]
+    return np.column_stack([x.ravel(), y.ravel()])
+
+
+def test_widest_open_angle_tells_bulk_from_edge():
+    """In the bulk of a lattice every side has a neighbour within 2h (the
+    widest open angle is a few tens of degrees); at the lattice's flat
+    edge the outer half-plane is open (180 degrees or more); with no point
+    within reach the whole circle is open."""
+    from pysph_adaptive.monitors import widest_open_angle
+    dx, h = 1.0, 1.3
+    other = _lattice(0, 20, 0, 20, dx)
+    pts = np.array([[10.0, 10.0], [10.0, 10.3], [10.0, -0.2],
+                    [-0.1, 5.0], [50.0, 50.0]])
+    gap = widest_open_angle(pts, np.full(len(pts), 2 * h), other)
+    assert gap[0] < 60 and gap[1] < 60
+    assert 180 <= gap[2] < 240 and 180 <= gap[3] < 240
+    assert gap[4] == 360
+
+
+def _two_phase_monitor(stray, **kw):
+    """A monitor on a liquid layer under a gas layer, 1 mm spacing, plus
+    one liquid particle at ``stray``."""
+    from types import SimpleNamespace
+    from pysph.base.utils import get_particle_array
+    from pysph_adaptive.monitors import StabilityMonitor
+    dx = 1e-3
+    liq = np.vstack([_lattice(0, 0.02, 0, 0.005, dx), [stray]])
+    gas = _lattice(0, 0.02, 0.005, 0.02, dx)
+    arrays = []
+    for name, pos, rho in (('liquid', liq, 1000.0), ('gas', gas, 1.29)):
+        n = len(pos)
+        arrays.append(get_particle_array(
+            name=name, x=pos[:, 0], y=pos[:, 1], h=np.full(n, 1.3 * dx),
+            m=np.full(n, rho * dx**2), rho=np.full(n, rho)))
+    app = SimpleNamespace(particles=arrays)
+    return StabilityMonitor(app, dict(liquid=1000.0, gas=1.29),
+                            dict(liquid=0.1, gas=1.0), max_speed=10.0,
+                            max_mixed_fraction=0.005, **kw)
+
+
+def test_mixing_is_a_particle_enclosed_by_the_other_phase():
+    """One liquid particle (1 of 101) deep in the gas is mixing and stops
+    the check; one alone at the gas layer's open top edge is recorded as
+    isolated but is not mixing, unless --mixing-open-angle 360 counts
+    every isolated particle."""
+    deep = _two_phase_monitor([0.0101, 0.0121])
+    rep = deep.check()
+    assert rep is not None and rep['check'].startswith('phase mixing')
+    assert rep['array'] == 'liquid' and rep['count'] == 1
+    assert rep['positions'][0] == pytest.approx([0.0101, 0.0121])
+    edge = _two_phase_monitor([0.0101, 0.0202])
+    assert edge.check() is None
+    assert edge.extremes['liquid']['max_isolated_fraction'] == \
+        pytest.approx(1 / 101)
+    assert edge.extremes['liquid']['max_mixed_fraction'] == 0
+    every = _two_phase_monitor([0.0101, 0.0202], mixing_open_angle=360)
+    assert every.check()['check'].startswith('phase mixing')
