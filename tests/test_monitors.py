@@ -23,9 +23,10 @@ BOX = ['--periodic', '--nx', 12, '--ny', 12, '--dx', 1e-3, '--shake', 0.05,
 
 def test_healthy_run_passes_and_records_extremes(run, tmp_path):
     app = run(BoxScene(fname='ok'), tmp_path, *BOX, '--max-steps', 40,
-              '--monitor-every', 10)
+              '--monitor-every', 10, '--mixing-open-angle', 150)
     mon = app.stability_monitor()
     assert mon.checks == 4
+    assert mon.mixing_open_angle == 150
     assert 0 < mon.extremes['liquid']['max_speed'] < 0.1
     assert mon.extremes['liquid']['max_density_error'] < 0.1
 
