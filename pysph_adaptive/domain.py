@@ -109,13 +109,24 @@ class FastGhostDomainManager(CPUDomainManager):
             cell_size = 1.0
         self.set_cell_size(cell_size)
 
-    def _make_ghosts(self, pa):
-        cs = self.n_layers * self.cell_size
-        n = pa.get_number_of_particles()
+    def wrap(self):
+        """Box-wrap the real particles and drop the ghosts, without making
+        new ones: the domain update after a step's last stage, whose ghosts
+        nothing reads (:meth:`RestartablePECIntegrator.wrap_domain`); the
+        next :meth:`update` makes them.  Configurations :meth:`update` does
+        not vectorise get PySPH's full update."""
+        if not (self.is_periodic or self.is_mirror) or not \
+                self._vectorised():
+            return CPUDomainManager.update(self)
+        self._remove_ghosts()
+        for wrapper in self.pa_wrappers:
+            self._box_wrap(wrapper.pa)
+
+    def _box_wrap(self, pa):
+        """Box-wrap ``pa``'s particles, as PySPH: below the minimum first,
+        then above the maximum, on the updated value.  Returns x and y."""
         x = pa.get_carray('x').get_npy_array()
         y = pa.get_carray('y').get_npy_array()
-        # Box-wrap, as PySPH: below the minimum first, then above the
-        # maximum, on the updated value.
         for on, c, lo, hi, t in ((self.periodic_in_x, x, self.xmin,
                                   self.xmax, self.xtranslate),
                                  (self.periodic_in_y, y, self.ymin,
@@ -123,6 +134,12 @@ class FastGhostDomainManager(CPUDomainManager):
             if on:
                 c[c < lo] += t
                 c[c > hi] -= t
+        return x, y
+
+    def _make_ghosts(self, pa):
+        cs = self.n_layers * self.cell_size
+        n = pa.get_number_of_particles()
+        x, y = self._box_wrap(pa)
         # Ghosts in PySPH's order.  For every entry (real, then ghost) keep
         # its coordinates, the real particle it copies and the sign of its
         # v; a ghost's coordinate is moved from its source's with PySPH's

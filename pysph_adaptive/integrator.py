@@ -28,6 +28,39 @@ class RestartablePECIntegrator(PECIntegrator):
     #: Set by the application when it resumes from a restart file.
     resume_accelerations = False
 
+    def one_timestep(self, t, dt):
+        """PySPH's predict-evaluate-correct step, with the domain update
+        after the corrector reduced to a box-wrap (:meth:`wrap_domain`).
+
+        PySPH remakes the ghosts after both stages.  The ghosts made after
+        the corrector are read by no equation: the next evaluation follows
+        the next predictor, which remakes them, and the post-step tools and
+        the output read the real particles (the Shepard filter and the
+        adaptivity tool make their own, ``ShepardReinitialisation``,
+        ``AdaptivityTool.rebuild_nnps``).  This body runs inside PySPH's
+        compiled integrator, whose ``integrator`` attribute is this
+        object.
+        """
+        self.initialize()
+        self.stage1()
+        self.update_domain()
+        self.do_post_stage(0.5*dt, 1)
+        self.compute_accelerations()
+        self.stage2()
+        self.integrator.wrap_domain()
+        self.do_post_stage(dt, 2)
+
+    def wrap_domain(self):
+        """Box-wrap the particles and drop the ghosts
+        (``FastGhostDomainManager.wrap``), or PySPH's full domain update
+        for other domain managers."""
+        domain = getattr(self.nnps, 'domain', None)
+        wrap = getattr(getattr(domain, 'manager', None), 'wrap', None)
+        if wrap is None:
+            self.update_domain()
+        else:
+            wrap()
+
     def initial_acceleration(self, t, dt):
         if self.resume_accelerations:
             self.resume_accelerations = False

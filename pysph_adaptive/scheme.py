@@ -473,5 +473,6 @@ class YangKongScheme(Scheme):
             from .tools import ShepardReinitialisation
             tools.append(ShepardReinitialisation(
                 app.particles, list(self.effects.phases), self.dim,
-                every=self.effects.shepard_every))
+                every=self.effects.shepard_every,
+                domain=getattr(app, 'domain', None)))
         return tools

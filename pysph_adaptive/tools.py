@@ -8,17 +8,19 @@ class ShepardReinitialisation(Tool):
     Eq. (17) of Yang & Kong with the cubic spline of Eq. (18), each phase
     summed over its own particles only.  Runs between steps (post-step) in
     its own compiled evaluator, so the integrator's saved state (``rho0``)
-    stays consistent.  Ghost (periodic/mirror) particles present after the
-    last ``update_domain`` are used as sources.
+    stays consistent.  With a ``domain`` (the application's
+    ``DomainManager``) the ghosts (periodic/mirror) are made first and are
+    sources, as after a domain update in the step.
     """
 
-    def __init__(self, particles, phases, dim, every=20):
+    def __init__(self, particles, phases, dim, every=20, domain=None):
         if int(every) != every or every < 1:
             raise ValueError("every (Shepard interval) must be an integer "
                              ">= 1, got %r" % (every,))
         self.every = int(every)
         self.arrays = [pa for pa in particles if pa.name in phases]
         self.dim = dim
+        self.domain = domain
         self._eval = None
         self.calls = 0
         # Compile now (set-up time), not inside the first time step.
@@ -41,6 +43,8 @@ class ShepardReinitialisation(Tool):
 
     def apply(self):
         """Run the filter now."""
+        if self.domain is not None:
+            self.domain.update()
         ev = self._evaluator()
         ev.update()
         ev.evaluate()

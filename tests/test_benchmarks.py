@@ -153,3 +153,19 @@ def test_ghost_cost_tiny(tmp_path):
     assert set(res['ms_per_update']) == {'pysph', 'vectorised'}
     assert res['real_and_ghost_particles']['gas'][1] > 0
     assert (tmp_path / 'ghost_cost_quick.json').exists()
+
+
+def test_wrap_cost_tiny(tmp_path):
+    """The wrap benchmark on 3 steps: all four cases run, and the
+    integrator's box-wrap is put back afterwards."""
+    import wrap_cost
+    from pysph_adaptive.integrator import RestartablePECIntegrator
+    wrap = RestartablePECIntegrator.wrap_domain
+    wrap_cost.main(['--steps', '3', '--repeat', '1', '--results',
+                    str(tmp_path)])
+    assert RestartablePECIntegrator.wrap_domain is wrap
+    saved = json.loads((tmp_path / 'wrap_cost_serial.json').read_text())
+    assert [r['run'] for r in saved['rows']] == ['uniform L2',
+                                                 'adaptive Cr=1.2']
+    for r in saved['rows']:
+        assert r['wrap'] > 0 and r['remake'] > 0 and r['cpu_ratio'] > 0

@@ -158,3 +158,40 @@ def test_wet_film_run_is_unchanged_by_the_vectorised_ghosts(run, tmp_path,
         for prop in ('x', 'y', 'u', 'v', 'rho', 'h', 'm'):
             assert np.array_equal(a[name].get(prop), b[name].get(prop)), \
                 (name, prop)
+
+
+def test_wet_film_run_is_unchanged_by_the_lazy_wrap(run, tmp_path,
+                                                    monkeypatch):
+    """After the corrector the integrator only box-wraps and drops the
+    ghosts (the next predictor's update makes them): the run is bitwise
+    the run that remakes them after both stages, with the neighbours in
+    their unsorted order, through splits and the Shepard filter -- and it
+    makes the ghosts about half as often."""
+    from drop_impact_wet import D, DropImpactWet
+    from pysph_adaptive.integrator import RestartablePECIntegrator
+
+    class SmallWet(DropImpactWet):
+        width = 8 * D
+        height = 4 * D
+    args = ['--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas',
+            1.1, '--tf', 1, '--max-steps', 60, '--pfreq', 60, '--no-monitor']
+    updates = []
+    orig = domain.FastGhostDomainManager.update
+
+    def counted(self):
+        updates[-1] += 1
+        return orig(self)
+    monkeypatch.setattr(domain.FastGhostDomainManager, 'update', counted)
+    out = {}
+    for how in ('lazy', 'eager'):
+        if how == 'eager':
+            monkeypatch.setattr(RestartablePECIntegrator, 'wrap_domain',
+                                lambda self: self.update_domain())
+        updates.append(0)
+        app = run(SmallWet(fname='w'), tmp_path / how, *args)
+        out[how] = load(get_files(str(tmp_path / how), 'w')[-1])['arrays']
+    assert app.adaptivity_tool().n_split > 0
+    lazy, eager = updates
+    assert eager >= 120 and lazy < 0.6 * eager
+    for name in ('liquid', 'gas'):
+        _same(out['lazy'][name], out['eager'][name])
