@@ -119,8 +119,10 @@ class CylinderWaterEntry(TwoPhaseApplication):
         centre = self.centre0()
 
         def fluid(q):
+            # Fluid particles half a spacing clear of the surface, as at
+            # the tank walls: their volumes lie outside the body.
             return ((q[:, 0] - centre[0])**2 + (q[:, 1] - centre[1])**2
-                    >= (0.5 * DIAMETER)**2)
+                    >= (0.5 * DIAMETER + 0.5 * o.dx)**2)
 
         def liquid(q):
             return q[:, 1] < DEPTH

@@ -17,6 +17,9 @@ scene).  Every ``every`` steps (default: each output step) it checks
   wall, a particle against a body) is recorded
   (``max_isolated_fraction``) but is not mixing.  In 3D every isolated
   particle counts;
+* fluid particles inside a solid (in 2D: a wall, body or gate particle
+  within 2.5 solid spacings on every side, ``wall_open_angle``), which
+  the box bounds do not see for a moving body or a wall inside the box;
 * total mass per phase, against its initial value (relative ``1e-10``);
 * the particle count per phase within ``count_bounds`` times its
   initial count.
@@ -55,9 +58,20 @@ CHECKED_PROPS = ('x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h')
 #: 173 and 178 degrees (docs/stability.md).
 MIXING_OPEN_ANGLE = 120.0
 
+#: Radius, in solid spacings, within which the solid particles around a
+#: fluid particle are looked at, and the default widest open angle
+#: (degrees) below which the fluid particle counts as inside a solid.
+#: Measured on a square lattice of spacing 1 (4,000 random points inside
+#: it; fluid in a slot one spacing high between two solids; fluid in a
+#: square corner): within 2.5 spacings the widest open angle is at most
+#: 38 degrees inside, at least 52 in the slot and 128 in the corner.
+WALL_REACH = 2.5
+WALL_OPEN_ANGLE = 45.0
+
 
 def check_settings(max_speed, max_density_error, every,
-                   mixing_open_angle=MIXING_OPEN_ANGLE):
+                   mixing_open_angle=MIXING_OPEN_ANGLE,
+                 wall_open_angle=WALL_OPEN_ANGLE):
     """Validate monitor limits (before any compile); raises ``ValueError``
     naming the option.  ``max_speed`` may be ``None`` (scene default)."""
     _check(0 < mixing_open_angle <= 360,
@@ -157,6 +171,10 @@ class StabilityMonitor(Tool):
         An isolated particle counts as enclosed when its widest open angle
         (:func:`widest_open_angle`) is below this, degrees in (0, 360];
         360 counts every isolated particle.
+    wall_open_angle : float
+        A fluid particle whose widest open angle to the solid arrays'
+        particles is below this is inside a solid, degrees in [0, 90);
+        0 turns the check off.
     count_bounds : tuple
         ``(low, high)`` factors on each phase's initial count.
     every : int or None
@@ -174,7 +192,8 @@ class StabilityMonitor(Tool):
                  bounds=None, max_mixed_fraction=0.02,
                  count_bounds=(0.05, 20.0), every=None, dim=2,
                  margin=0.0, bulk_neighbours=14.0,
-                 mixing_open_angle=MIXING_OPEN_ANGLE):
+                 mixing_open_angle=MIXING_OPEN_ANGLE,
+                 wall_open_angle=WALL_OPEN_ANGLE):
         _check(max_speed is not None, "max_speed must be given (m/s)")
         check_settings(max_speed, max_density_error, every,
                        mixing_open_angle)
@@ -188,6 +207,9 @@ class StabilityMonitor(Tool):
         self.margin = margin
         self.max_mixed_fraction = max_mixed_fraction
         self.mixing_open_angle = float(mixing_open_angle)
+        _check(0 <= wall_open_angle < 90, "wall_open_angle must be in [0, "
+               "90) degrees (0: no check), got %r" % (wall_open_angle,))
+        self.wall_open_angle = float(wall_open_angle)
         self.count_bounds = count_bounds
         self.every = every
         self.dim = dim
@@ -252,6 +274,41 @@ class StabilityMonitor(Tool):
         mixed = self._mixing()
         if mixed is not None:
             return mixed
+        return self._inside_solids()
+
+    def _inside_solids(self):
+        """Fluid particles inside a solid (a wall, a body, a gate): within
+        ``WALL_REACH`` solid spacings around the particle every side has a
+        solid particle, i.e. the widest open angle
+        (:func:`widest_open_angle`) is below ``wall_open_angle``.  Beside a
+        wall the fluid side is open (180 degrees), in a square corner more
+        than a quarter, in a slot one spacing high at least 52 degrees on
+        either side, inside a solid at most 38 (``WALL_REACH``).  A
+        particle counts once it is about two spacings past the solid's
+        surface.  2D only."""
+        solids = [pa for pa in self.arrays if pa.name not in self.rho_ref
+                  and pa.get_number_of_particles(real=True)]
+        if self.dim != 2 or not solids or self.wall_open_angle <= 0:
+            return None
+        wall = np.concatenate([self._pos(pa) for pa in solids])
+        spacing = np.concatenate([np.sqrt(pa.V) for pa in solids])
+        tree = cKDTree(wall)
+        for pa in self.fluids:
+            if not pa.get_number_of_particles(real=True):
+                continue
+            pos = self._pos(pa)
+            d, j = tree.query(pos, k=1)
+            reach = WALL_REACH * spacing[j]
+            near = np.flatnonzero(d < reach)
+            gap = widest_open_angle(pos[near], reach[near], wall)
+            inside = near[gap < self.wall_open_angle]
+            self._extreme(pa.name, 'max_inside_solids', len(inside))
+            if len(inside):
+                return self._report(
+                    '%d %s particles inside a solid (a solid particle within'
+                    ' %g spacings on every side: no side open wider than %g'
+                    ' degrees)' % (len(inside), pa.name, WALL_REACH,
+                                   self.wall_open_angle), pa, inside)
         return None
 
     def _mixing(self):

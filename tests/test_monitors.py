@@ -192,3 +192,43 @@ def test_mixing_is_a_particle_enclosed_by_the_other_phase():
     assert edge.extremes['liquid']['max_mixed_fraction'] == 0
     every = _two_phase_monitor([0.0101, 0.0202], mixing_open_angle=360)
     assert every.check()['check'].startswith('phase mixing')
+
+
+def _box_with_wall(fluid_pos):
+    """A monitor on liquid particles ``fluid_pos`` and a solid: a floor
+    4 layers thick (y < 0) and a side wall (x < 0), 1 mm spacing, plus a
+    lid over a slot one spacing high at 10 < x < 20 mm, 0 < y < 1 mm."""
+    from types import SimpleNamespace
+    from pysph.base.utils import get_particle_array
+    from pysph_adaptive.monitors import StabilityMonitor
+    dx = 1e-3
+    floor = _lattice(-0.004, 0.03, -0.004, 0.0, dx)
+    side = _lattice(-0.004, 0.0, 0.0, 0.02, dx)
+    lid = _lattice(0.01, 0.02, 0.001, 0.005, dx)
+    wall = np.vstack([floor, side, lid])
+    liq = np.asarray(fluid_pos, float)
+    arrays = [get_particle_array(name='liquid', x=liq[:, 0], y=liq[:, 1],
+                                 h=np.full(len(liq), 1.3 * dx),
+                                 m=np.full(len(liq), dx**2),
+                                 rho=np.full(len(liq), 1000.0)),
+              get_particle_array(name='wall', x=wall[:, 0], y=wall[:, 1],
+                                 h=np.full(len(wall), 1.3 * dx),
+                                 V=np.full(len(wall), dx**2))]
+    return StabilityMonitor(SimpleNamespace(particles=arrays),
+                            dict(liquid=1000.0), dict(liquid=0.1),
+                            max_speed=10.0)
+
+
+def test_a_fluid_particle_inside_a_solid_is_caught():
+    """A liquid particle 2.2 spacings deep in the floor stops the check;
+    liquid beside the floor, in the tank's corner and in a slot one
+    spacing high under a lid does not."""
+    ok = [[0.005, 0.0005], [0.0005, 0.0005], [0.015, 0.0005],
+          [0.025, 0.003], [0.0005, 0.01]]
+    mon = _box_with_wall(ok)
+    assert mon.check() is None
+    assert mon.extremes['liquid']['max_inside_solids'] == 0
+    rep = _box_with_wall(ok + [[0.006, -0.0022]]).check()
+    assert rep is not None and 'inside a solid' in rep['check']
+    assert rep['count'] == 1
+    assert rep['positions'][0] == pytest.approx([0.006, -0.0022])
