@@ -9,7 +9,8 @@ instead.  The tank, 1.0 m wide and 0.8 m high, is closed by solid walls.
 The liquid adapts around the liquid-gas interface with C_r = 1.2 between
 ``--dx`` and ``--dx-max`` (paper: 1 to 16 mm, ``--paper``, both phases).
 
-Known limits (measured at the quick size, docs/scenes.md): with the gas
+Known limits (measured at the quick size before the fluid was laid half a
+spacing clear of the body, docs/scenes.md): with the gas
 adaptive too (``--cr-gas 1.2``, the paper's setting) the run diverges at
 t = 0.013 s in the thin air layer next to the cylinder, so the quick
 default keeps the gas uniform at the finest spacing; with it, the jet that
