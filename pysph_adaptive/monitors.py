@@ -70,8 +70,7 @@ WALL_OPEN_ANGLE = 45.0
 
 
 def check_settings(max_speed, max_density_error, every,
-                   mixing_open_angle=MIXING_OPEN_ANGLE,
-                 wall_open_angle=WALL_OPEN_ANGLE):
+                   mixing_open_angle=MIXING_OPEN_ANGLE):
     """Validate monitor limits (before any compile); raises ``ValueError``
     naming the option.  ``max_speed`` may be ``None`` (scene default)."""
     _check(0 < mixing_open_angle <= 360,
@@ -285,8 +284,10 @@ class StabilityMonitor(Tool):
         than a quarter, in a slot one spacing high at least 52 degrees on
         either side, inside a solid at most 38 (``WALL_REACH``).  A
         particle counts once it is about two spacings past the solid's
-        surface.  2D only."""
+        surface.  The solids are the non-fluid arrays with a volume ``V``
+        (``make_solid``), whose spacing is ``sqrt(V)``.  2D only."""
         solids = [pa for pa in self.arrays if pa.name not in self.rho_ref
+                  and 'V' in pa.properties
                   and pa.get_number_of_particles(real=True)]
         if self.dim != 2 or not solids or self.wall_open_angle <= 0:
             return None
