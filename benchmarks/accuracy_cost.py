@@ -86,6 +86,20 @@ class ParticleStepCounter(Tool):
         self.cpu = time.process_time() - self.cpu0
 
 
+def add_step_counter(app, phases=('liquid', 'gas')):
+    """Append a :class:`ParticleStepCounter` over ``phases`` to ``app``'s
+    tools (made when the app runs); returns a list that then holds it."""
+    orig = app.create_tools
+    counter = []
+
+    def create_tools():
+        counter.append(ParticleStepCounter([pa for pa in app.particles
+                                            if pa.name in phases]))
+        return list(orig()) + counter
+    app.create_tools = create_tools
+    return counter
+
+
 #: Steps between the adaptivity tool's records of R_N (the R_N(t) curves).
 RN_EVERY = 100
 

@@ -21,7 +21,6 @@ import argparse
 import csv
 import json
 import os
-import platform
 import shutil
 import sys
 import tempfile
@@ -30,7 +29,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 
-from accuracy_cost import ParticleStepCounter  # noqa: E402
+from accuracy_cost import add_step_counter, machine  # noqa: E402
 from nnps_cost import small_wet  # noqa: E402
 
 #: The parts of a step, as PySPH's profile names them (level 0 entries).
@@ -49,14 +48,7 @@ def profile_run(args, steps, openmp, work):
     from compyle.profile import get_profile_info
     get_profile_info().clear()        # PySPH's profile adds up over runs
     app = small_wet()(fname='prof')
-    orig = app.create_tools
-    counter = []
-
-    def create_tools():
-        counter.append(ParticleStepCounter([pa for pa in app.particles
-                                            if pa.name in ('liquid', 'gas')]))
-        return list(orig()) + counter
-    app.create_tools = create_tools
+    counter = add_step_counter(app)
     out = tempfile.mkdtemp(dir=work)
     argv = ['-d', out, '-q', '--tf', '1', '--max-steps', str(steps),
             '--disable-output', '--profile'] + args
@@ -106,13 +98,8 @@ def main(argv=None):
     print('%-20s %12.0f %14.0f %16.2f' % ('fluid particles',
                                           u['fluid_particles'],
                                           a['fluid_particles'], ratio_n))
-    import pysph
     out = dict(steps=o.steps, openmp=o.openmp, runs=res,
-               particle_ratio=ratio_n,
-               machine=dict(cpus=os.cpu_count(),
-                            python=platform.python_version(),
-                            pysph=pysph.__version__,
-                            omp_threads=os.environ.get('OMP_NUM_THREADS')),
+               particle_ratio=ratio_n, machine=machine(),
                when=time.strftime('%Y-%m-%d'))
     os.makedirs(o.results, exist_ok=True)
     fname = os.path.join(o.results, 'step_profile_%s.json' %

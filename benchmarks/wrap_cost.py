@@ -23,7 +23,6 @@ per run and writes ``benchmarks/results/wrap_cost_<serial|openmp>.json``.
 import argparse
 import json
 import os
-import platform
 import shutil
 import sys
 import tempfile
@@ -32,7 +31,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, HERE)
 
-from accuracy_cost import ParticleStepCounter  # noqa: E402
+from accuracy_cost import add_step_counter, machine  # noqa: E402
 from nnps_cost import small_wet  # noqa: E402
 
 
@@ -53,13 +52,7 @@ class remade_ghosts:
 def run_case(args, how, steps, openmp, work):
     """One run; returns the stepping loop's wall and CPU time (s)."""
     app = small_wet()(fname='wrap')
-    orig = app.create_tools
-    counter = []
-
-    def create_tools():
-        counter.append(ParticleStepCounter([]))
-        return list(orig()) + counter
-    app.create_tools = create_tools
+    counter = add_step_counter(app)
     out = tempfile.mkdtemp(dir=work)
     argv = ['-d', out, '-q', '--tf', '1', '--max-steps', str(steps),
             '--disable-output', '--no-monitor'] + args
@@ -116,12 +109,8 @@ def main(argv=None):
                          remake_cpu=cpus[(r, 'remake')]))
         print('%-16s %10.2f %10.2f %12.3f %12.3f' % (r, a, b, a / b,
                                                      ca / cb))
-    import pysph
     res = dict(steps=o.steps, repeat=o.repeat, openmp=o.openmp, rows=rows,
-               machine=dict(cpus=os.cpu_count(),
-                            python=platform.python_version(),
-                            pysph=pysph.__version__,
-                            omp_threads=os.environ.get('OMP_NUM_THREADS')))
+               machine=machine())
     os.makedirs(o.results, exist_ok=True)
     fname = os.path.join(o.results, 'wrap_cost_%s.json' %
                          ('openmp' if o.openmp else 'serial'))
