@@ -179,6 +179,13 @@ class TwoPhaseApplication(Application):
                            'N-th split/merge pass, an integer >= 1 '
                            '(default %(default)s; 1: every pass).  '
                            'Splitting is checked at every pass.')
+        group.add_argument('--reorder-every', type=int, default=200,
+                           dest='reorder_every', help='Steps between '
+                           'spatial sorts of the fluid particles in memory '
+                           '(pysph_adaptive.tools.SpatialReorder: split '
+                           'children are appended at the end of an array), '
+                           'an integer >= 0 (default %(default)s; 0: '
+                           'never).')
         group.add_argument('--nnps-cells', choices=('fine', 'coarsest'),
                            default='fine', dest='nnps_cells',
                            help='Cells of the default linked-list '
@@ -254,6 +261,10 @@ class TwoPhaseApplication(Application):
             from .monitors import check_settings
             check_settings(o.max_speed, self.max_density_error(),
                            o.monitor_every, o.mixing_open_angle)
+            if int(o.reorder_every) != o.reorder_every or \
+                    o.reorder_every < 0:
+                raise ValueError('reorder-every must be an integer >= 0 '
+                                 '(0: never), got %r' % (o.reorder_every,))
             self.scheme.configure(
                 effects=self.effects, phase_props=self.phase_props,
                 p_ref=o.p_ref, chi=o.chi, zeta=o.zeta, eps=o.rep_eps,
@@ -504,8 +515,15 @@ class TwoPhaseApplication(Application):
                     gas=self.default_gas_density_error())
 
     def create_tools(self):
-        tools = list(self.scheme.get_tools(self))
         o = self.options
+        tools = []
+        if o.reorder_every > 0:
+            from .tools import SpatialReorder
+            tools.append(SpatialReorder(
+                self.particles, list(self.effects.phases),
+                every=o.reorder_every, domain=getattr(self, 'domain', None),
+                radius_scale=self.solver.kernel.radius_scale))
+        tools += list(self.scheme.get_tools(self))
         if o.monitor:
             from .monitors import StabilityMonitor
             max_speed = o.max_speed

@@ -53,3 +53,90 @@ class ShepardReinitialisation(Tool):
     def post_step(self, solver):
         if solver.count % self.every == 0:
             self.apply()
+
+
+def cell_order(x, y, cell):
+    """The permutation that sorts points by square cells of side ``cell``,
+    row by row (y, then x), stably: points near in space end up near in
+    memory.  Vectorised (``numpy.lexsort``)."""
+    import numpy as np
+    if len(x) == 0:
+        return np.zeros(0, dtype=np.intp)
+    cx = np.floor((x - x.min()) / cell).astype(np.int64)
+    cy = np.floor((y - y.min()) / cell).astype(np.int64)
+    return np.lexsort((cx, cy))
+
+
+class SpatialReorder(Tool):
+    r"""Every ``every`` steps, put each fluid array's particles in memory in
+    the order of their place in space (:func:`cell_order`, cells of the
+    array's smallest kernel support ``2 h_min``).
+
+    Splitting appends the children at the end of an array and merging
+    removes particles from the middle, so in an adaptive run a particle's
+    neighbours drift apart in memory.  In the paper-size wet film at
+    C_r = 1.2, 28 % of consecutive gas particles were more than 10 h_min
+    apart after 43,000 steps, against 2 % at the start, and the equations,
+    which visit each particle's neighbours, ran 12 % faster per step on the
+    same state sorted (``docs/accuracy_cost.md``).  A uniform run drifts
+    too as the fluid moves, more slowly.
+
+    Every property is permuted together (positions, the integrator's saved
+    state, the accelerations the next predictor uses), in place, so the
+    compiled code's pointers stay valid; the physics is unchanged except for
+    the order of floating-point sums.  It runs before a step
+    (``pre_step``) when the steps done are a multiple of ``every``, so a run
+    restarted from an output file sorts at the same steps as the
+    uninterrupted run.  Ghosts present then (made by another tool) are
+    dropped first and made again afterwards with ``domain``.
+    """
+
+    def __init__(self, particles, phases, every=200, domain=None,
+                 radius_scale=2.0):
+        if int(every) != every or every < 1:
+            raise ValueError("every (reorder interval) must be an integer "
+                             ">= 1, got %r" % (every,))
+        self.every = int(every)
+        self.arrays = [pa for pa in particles if pa.name in phases]
+        self.domain = domain
+        self.radius_scale = float(radius_scale)
+        self.calls = 0
+        self.moved = 0
+
+    def apply(self):
+        """Sort every array now; returns the number of particles moved."""
+        import numpy as np
+        from .domain import remove_trailing_ghosts
+        ghosts = False
+        moved = 0
+        for pa in self.arrays:
+            n = pa.get_number_of_particles(real=True)
+            if n < 2:
+                continue
+            if remove_trailing_ghosts(pa) is not None:
+                ghosts = True
+            x = pa.get_carray('x').get_npy_array()
+            y = pa.get_carray('y').get_npy_array()
+            h = pa.get_carray('h').get_npy_array()
+            order = cell_order(x, y, self.radius_scale * h.min())
+            changed = order != np.arange(len(order))
+            if not changed.any():
+                continue
+            moved += int(changed.sum())
+            for name in pa.properties:
+                arr = pa.get_carray(name).get_npy_array()
+                stride = pa.stride.get(name, 1)
+                if stride == 1:
+                    arr[:] = arr[order]
+                else:
+                    a2 = arr.reshape(-1, stride)
+                    a2[:] = a2[order]
+        if ghosts and self.domain is not None:
+            self.domain.update()
+        self.calls += 1
+        self.moved += moved
+        return moved
+
+    def pre_step(self, solver):
+        if solver.count % self.every == 0:
+            self.apply()

@@ -20,6 +20,7 @@ from drop_impact_wet import DropImpactWet
     (['--band-k', '0'], 'band_k .* > 0'),
     (['--band-every', '0'], 'band_every must be an integer >= 1'),
     (['--merge-every', '0'], 'merge_every must be an integer >= 1'),
+    (['--reorder-every=-1'], r'reorder-every must be an integer >= 0'),
     (['--coarsest-level', '5'], 'coarsest-level must be one of'),
     (['--output-at-times', '1.0'], r'output-at-times must lie in \(0, tf'),
     (['--max-speed', '0'], 'max-speed must be > 0'),

@@ -185,3 +185,26 @@ def test_step_profile_tiny(tmp_path):
         assert abs(parts - ms['step']) < 1e-9 * ms['step']
     assert res['particle_ratio'] > 1
     assert (tmp_path / 'step_profile_serial.json').exists()
+
+
+def test_reorder_cost_tiny(tmp_path, run):
+    """The reorder benchmark on a few steps, from the initial state and
+    from a saved state of a run: both cases of each run and are timed."""
+    import long_run_cost
+    import reorder_cost
+    res = reorder_cost.main(['--tf', '1e-6', '--repeat', '1', '--results',
+                             str(tmp_path)])
+    (row,) = res['rows']
+    assert row['case'] == 'adaptive Cr=1.2'
+    assert row['wall_ratio'] > 0 and row['cpu_ratio'] > 0
+    assert set(row['sorted']['disorder']) == {'liquid', 'gas'}
+    run_dir = tmp_path / 'run'
+    run(long_run_cost.scene_class('tiny')(fname='drop_impact_wet'), run_dir,
+        '--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas', 1.2,
+        '--tf', 1e-3, '--max-steps', 4, '--pfreq', 2)
+    res = reorder_cost.main(['--run-dir', str(run_dir), '--steps', '2',
+                             '--repeat', '1', '--results', str(tmp_path)])
+    (row,) = res['rows']
+    assert row['case'] == 'state 4'
+    assert row['sorted']['steps'] == row['as_built']['steps'] == 6
+    assert (tmp_path / 'reorder_cost_state.json').exists()

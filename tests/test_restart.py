@@ -17,8 +17,13 @@ STATIC = ['--periodic', '--nx', 24, '--ny', 24, '--dx', 1e-3,
           '--pfreq', 90]
 
 
-def test_restart_after_split_merge_reproduces_the_run(run, tmp_path):
-    full = run(BoxScene(fname='full'), tmp_path / 'full', *STATIC)
+# reorder every 200 steps (the default: not at the restart step) and every
+# 90 (at the restart step: both runs sort there, SpatialReorder.pre_step)
+@pytest.mark.parametrize('reorder', ['200', '90'])
+def test_restart_after_split_merge_reproduces_the_run(run, tmp_path,
+                                                      reorder):
+    full = run(BoxScene(fname='full'), tmp_path / 'full', *STATIC,
+               '--reorder-every', reorder)
     steps, events = np.array(full.adaptivity_tool().event_history).T
     assert events[steps <= 90].sum() > 0
     files = get_files(str(tmp_path / 'full'), 'full')
@@ -26,7 +31,7 @@ def test_restart_after_split_merge_reproduces_the_run(run, tmp_path):
     assert sum(len(mid[p].get('x')) != len(start[p].get('x'))
                for p in ('liquid', 'gas')) > 0
     run(BoxScene(fname='rest'), tmp_path / 'rest', *STATIC,
-        '--restart-file', files[1])
+        '--reorder-every', reorder, '--restart-file', files[1])
     a = load(files[-1])
     b = load(get_files(str(tmp_path / 'rest'), 'rest')[-1])
     assert a['solver_data']['count'] == b['solver_data']['count'] == 300
