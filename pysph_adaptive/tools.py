@@ -76,10 +76,10 @@ class SpatialReorder(Tool):
     removes particles from the middle, so in an adaptive run a particle's
     neighbours drift apart in memory.  In the paper-size wet film at
     C_r = 1.2, 28 % of consecutive gas particles were more than 10 h_min
-    apart after 43,000 steps, against 2 % at the start, and the equations,
-    which visit each particle's neighbours, ran 12 % faster per step on the
-    same state sorted (``docs/accuracy_cost.md``).  A uniform run drifts
-    too as the fluid moves, more slowly.
+    apart after 43,000 steps, against 2 % at the start, and 40 steps from
+    that state took 0.89 of the time sorted (``benchmarks/reorder_cost.py``,
+    ``docs/benchmarks.md``).  A uniform run drifts too as the fluid moves,
+    more slowly.
 
     Every property is permuted together (positions, the integrator's saved
     state, the accelerations the next predictor uses), in place, so the
