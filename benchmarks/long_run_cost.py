@@ -36,6 +36,10 @@ and the adaptive runs 8,426-9,003 (``docs/accuracy_cost.md``), so the
 assumption errs by at most 9 %, in the reference's favour.  If the run has
 not reached its end time yet, the figures cover the part it has run.
 
+``--with "OPTIONS"`` appends options to the run's own in every timed
+run: ``--with "--merge-every 10"`` times the states of a run started with
+merges at every step under the later default.
+
 It also reports the run's own wall time, from the output times in
 ``RUN_DIR/drop_impact_wet.log`` (only intervals between outputs of one
 process; steps redone after a restart count once), for information.
@@ -207,6 +211,10 @@ def main(argv=None):
                    help='scene domain: the paper\'s (default) or the small '
                    'one of the machinery test')
     p.add_argument('--tag', default='wet_paper_cr1.2')
+    p.add_argument('--with', dest='extra', default='', metavar='"OPTIONS"',
+                   help='options appended to the run\'s own in every timed '
+                   'run, e.g. "--merge-every 10" to time the states with a '
+                   'default that changed since the run started')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
     opts = p.parse_args(argv)
     if opts.samples < 2:
@@ -214,7 +222,7 @@ def main(argv=None):
     if opts.steps < 1:
         p.error('--steps must be >= 1, got %d' % opts.steps)
     cls = scene_class(opts.size)
-    args = run_options(opts.run_dir)
+    args = run_options(opts.run_dir) + opts.extra.split()
     states = saved_states(opts.run_dir)
     chosen = pick(states, opts.samples)
     work = tempfile.mkdtemp(prefix='long_run_cost_')

@@ -125,9 +125,12 @@ def test_long_run_cost_tiny(tmp_path, run):
         '1.2', '--tf', '0.001']
     result = long_run_cost.main([str(run_dir), '--size', 'tiny',
                                  '--samples', '3', '--steps', '2',
+                                 '--with', '--merge-every 3',
                                  '--results', str(tmp_path)])
     saved = json.loads((tmp_path / 'long_run_cost_wet_paper_cr1.2.json')
                        .read_text())
+    # --with appends to the run's options in every timed run
+    assert saved['run_dir_options'][-2:] == ['--merge-every', '3']
     assert [s['start_iteration'] for s in saved['samples']] == [0, 2, 6]
     assert all(s['steps'] == 2 for s in saved['samples'] + saved['reference'])
     assert saved['reached'] == dict(iteration=6, t=saved['reached']['t'],
