@@ -26,7 +26,7 @@ fastest pass counts.  Only the stepping loop is timed.
 Prints, per case, the times, their ratio sorted / as built, and the
 fraction of consecutive particles of each fluid array that lie more than
 10 h_min apart at the end (the disorder the sort removes).  Writes
-``benchmarks/results/reorder_cost_<quick|state>.json``.
+``benchmarks/results/reorder_cost_<quick|state>_<serial|openmp>.json``.
 """
 import argparse
 import json
@@ -159,7 +159,8 @@ def main(argv=None):
                machine=machine(), tf=None if o.run_dir else o.tf,
                steps=o.steps if o.run_dir else None)
     os.makedirs(o.results, exist_ok=True)
-    fname = os.path.join(o.results, 'reorder_cost_%s.json' % tag)
+    fname = os.path.join(o.results, 'reorder_cost_%s_%s.json' % (
+        tag, 'openmp' if o.openmp else 'serial'))
     with open(fname, 'w') as fp:
         json.dump(out, fp, indent=1)
     print('wrote', fname)

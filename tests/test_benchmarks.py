@@ -210,4 +210,4 @@ def test_reorder_cost_tiny(tmp_path, run):
     (row,) = res['rows']
     assert row['case'] == 'state 4'
     assert row['sorted']['steps'] == row['as_built']['steps'] == 6
-    assert (tmp_path / 'reorder_cost_state.json').exists()
+    assert (tmp_path / 'reorder_cost_state_serial.json').exists()
