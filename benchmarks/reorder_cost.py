@@ -125,7 +125,7 @@ def main(argv=None):
     res = {(c[0], c[1]): dict(wall=[], cpu=[]) for c in cases}
     try:
         for run, how, make, args in cases[:2]:        # compile, untimed
-            short = [a for a in args]
+            short = list(args)
             if '--max-steps' not in short:
                 short += ['--max-steps', '2']
             run_case(make, short, o.openmp, work)

@@ -77,10 +77,13 @@ def test_run_with_reorders_is_the_run_without_but_for_round_off(run,
     for ph in ('liquid', 'gas'):
         ia, ib = np.argsort(a[ph].get('uid')), np.argsort(b[ph].get('uid'))
         assert np.array_equal(a[ph].get('uid')[ia], b[ph].get('uid')[ib])
-        assert a[ph].get('m').sum() == a[ph].get('m').sum()
+        # split and merge conserve mass per particle exactly either way
+        assert np.array_equal(a[ph].get('m')[ia], b[ph].get('m')[ib])
         for prop in ('x', 'y', 'u', 'v', 'rho', 'm', 'h'):
             va, vb = a[ph].get(prop)[ia], b[ph].get(prop)[ib]
             scale = np.abs(va).max()
+            # Measured, largest difference / scale: x, y, rho, h <= 9e-14;
+            # u, v <= 4.4e-11 (speeds of a fluid at rest, small scale).
             assert np.allclose(va, vb, rtol=0, atol=1e-9 * scale), prop
         # and the order differs: the reordered run really was reordered
         assert not np.array_equal(a[ph].get('uid'), b[ph].get('uid'))

@@ -38,6 +38,8 @@ def test_restart_after_split_merge_reproduces_the_run(run, tmp_path,
     assert a['solver_data']['t'] == b['solver_data']['t']
     for ph in ('liquid', 'gas'):
         pa, pb = a['arrays'][ph], b['arrays'][ph]
+        # the same order in memory: both runs sorted at the same steps
+        assert np.array_equal(pa.get('uid'), pb.get('uid'))
         ia, ib = np.argsort(pa.get('uid')), np.argsort(pb.get('uid'))
         assert np.array_equal(pa.get('uid')[ia], pb.get('uid')[ib])
         for prop in ('x', 'y', 'u', 'v', 'rho', 'm', 'h'):
