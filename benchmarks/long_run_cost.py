@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/long_run_cost.py RUN_DIR [--openmp] [--samples 6] [--steps 100]
+    python benchmarks/long_run_cost.py RUN_DIR [--openmp] [--samples 6] [--steps 100] [--profile]
 
 ``RUN_DIR`` holds the output of a long adaptive wet-film run, for example
 the paper-size C_r = 1.2 run to 2 ms::
@@ -36,6 +36,9 @@ and the adaptive runs 8,426-9,003 (``docs/accuracy_cost.md``), so the
 assumption errs by at most 9 %, in the reference's favour.  If the run has
 not reached its end time yet, the figures cover the part it has run.
 
+``--profile`` also records, for every timed run, where its step's time
+goes (the parts of ``benchmarks/step_profile.py``).
+
 ``--with "OPTIONS"`` appends options to the run's own in every timed
 run: ``--with "--merge-every 10"`` times the states of a run started with
 merges at every step under the later default.
@@ -62,6 +65,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, 'examples'))
 
 from accuracy_cost import machine, run_one  # noqa: E402
+from step_profile import PARTS, parts_per_step  # noqa: E402
 
 FNAME = 'drop_impact_wet'
 #: Options of the long run that this script sets itself.
@@ -164,23 +168,33 @@ def logged_wall_time(run_dir):
     return dict(wall_time=wall, segments=segments, outputs=entries)
 
 
-def time_steps(cls, label, args, steps, start, openmp, work):
-    """Wall time per step of ``steps`` steps from iteration ``start``."""
+def time_steps(cls, label, args, steps, start, openmp, work, profile=False):
+    """Wall time per step of ``steps`` steps from iteration ``start``;
+    with ``profile``, also the milliseconds per step of each part of a
+    step (PySPH's ``--profile``, read as ``benchmarks/step_profile.py``
+    does)."""
     out = os.path.join(work, label.replace(' ', '_'))
     scene = dict(cls=cls, base=[])
     print('long_run_cost: timing %s ...' % label, flush=True)
-    rec, _ = run_one(scene, label, args + ['--max-steps', start + steps],
-                     out, openmp, 10 ** 9)
-    shutil.rmtree(out, ignore_errors=True)
+    if profile:
+        from compyle.profile import get_profile_info
+        get_profile_info().clear()     # PySPH's profile adds up over runs
+    rec, _ = run_one(scene, label, args + ['--max-steps', start + steps] +
+                     (['--profile'] if profile else []), out, openmp,
+                     10 ** 9)
     done = rec['steps'] - start
     if done <= 0 or not rec['status'].startswith('finished'):
         raise SystemExit('long_run_cost: %s did not step (%s)'
                          % (label, rec['status']))
-    return dict(label=label, start_iteration=start, steps=done,
-                wall_time=rec['wall_time'],
-                wall_per_step=rec['wall_time'] / done,
-                particle_steps=rec['particle_steps'],
-                particles=rec['particle_steps'] / done)
+    timed = dict(label=label, start_iteration=start, steps=done,
+                 wall_time=rec['wall_time'],
+                 wall_per_step=rec['wall_time'] / done,
+                 particle_steps=rec['particle_steps'],
+                 particles=rec['particle_steps'] / done)
+    if profile:
+        timed['ms_per_step'] = parts_per_step(out, rec['wall_time'], done)
+    shutil.rmtree(out, ignore_errors=True)
+    return timed
 
 
 def integrate(samples, first, last):
@@ -196,6 +210,19 @@ def integrate(samples, first, last):
     parts += pts[0][2] * (pts[0][0] - first) + pts[-1][2] * (last -
                                                              pts[-1][0])
     return wall, parts
+
+
+def print_profile(timed):
+    """Milliseconds per step per part, and per fluid particle and step
+    (ns), for each timed run."""
+    parts = [label for label, _ in PARTS] + ['rest of the loop', 'step']
+    print('\nms per step (ns per fluid particle-step)')
+    print('%-22s' % 'timed' + ''.join('%20s' % p for p in parts))
+    for s in timed:
+        ms = s['ms_per_step']
+        print('%-22s' % s['label'] + ''.join(
+            '%20s' % ('%.2f (%.0f)' % (ms[p], 1e6 * ms[p] / s['particles']))
+            for p in parts))
 
 
 def main(argv=None):
@@ -215,6 +242,10 @@ def main(argv=None):
                    help='options appended to the run\'s own in every timed '
                    'run, e.g. "--merge-every 10" to time the states with a '
                    'default that changed since the run started')
+    p.add_argument('--profile', action='store_true',
+                   help='also record where each timed step\'s time goes '
+                   '(equations, domain update, neighbour search, tools, '
+                   'rest), with PySPH\'s --profile')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
     opts = p.parse_args(argv)
     if opts.samples < 2:
@@ -229,12 +260,13 @@ def main(argv=None):
     ref_args = args + ['--no-adaptive']
     try:
         refs = [time_steps(cls, 'reference (1)', ref_args, opts.steps, 0,
-                           opts.openmp, work)]
+                           opts.openmp, work, opts.profile)]
         samples = [time_steps(cls, 'adaptive from %d' % it, args +
                               ['--restart-file', f], opts.steps, it,
-                              opts.openmp, work) for it, f in chosen]
+                              opts.openmp, work, opts.profile)
+                   for it, f in chosen]
         refs.append(time_steps(cls, 'reference (2)', ref_args, opts.steps,
-                               0, opts.openmp, work))
+                               0, opts.openmp, work, opts.profile))
     finally:
         shutil.rmtree(work, ignore_errors=True)
     from pysph.solver.utils import load
@@ -288,6 +320,8 @@ def main(argv=None):
               steps, ad_wall, ref_wall))
     print('speed-up %.2f, ideal %.2f, efficiency %.2f' % (
         speedup, ideal, speedup / ideal))
+    if opts.profile:
+        print_profile(refs[:1] + samples + refs[1:])
     if result['logged']:
         print('the run\'s own logged wall time: %.4g s in %d segment(s)'
               % (result['logged']['wall_time'], result['logged']['segments']))

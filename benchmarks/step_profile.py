@@ -43,6 +43,22 @@ RUNS = {'uniform L2': ['--no-adaptive', '--level', '2'],
                             '--coarsest-level', '0', '--cr-gas', '1.2']}
 
 
+def parts_per_step(out, loop_wall, steps):
+    """Milliseconds per step of each of :data:`PARTS`, the rest of the
+    loop and the whole step, from the ``profile_info.csv`` that a run with
+    PySPH's ``--profile`` wrote in ``out``; ``loop_wall`` is the stepping
+    loop's wall time over ``steps`` steps."""
+    with open(os.path.join(out, 'profile_info.csv')) as fp:
+        rows = [r for r in csv.DictReader(fp) if r['level'] == '0']
+    total = {r['function']: float(r['time']) for r in rows}
+    ms = {}
+    for label, name in PARTS:
+        ms[label] = 1e3 * total.get(name, 0.0) / steps
+    ms['rest of the loop'] = 1e3 * loop_wall / steps - sum(ms.values())
+    ms['step'] = 1e3 * loop_wall / steps
+    return ms
+
+
 def profile_run(args, steps, openmp, work):
     """One profiled run; returns (ms per step per part, fluid particles)."""
     from compyle.profile import get_profile_info
@@ -55,15 +71,7 @@ def profile_run(args, steps, openmp, work):
     if openmp:
         argv.append('--openmp')
     app.run(argv)
-    with open(os.path.join(out, 'profile_info.csv')) as fp:
-        rows = [r for r in csv.DictReader(fp) if r['level'] == '0']
-    total = {r['function']: float(r['time']) for r in rows}
-    loop = counter[0].wall
-    ms = {}
-    for label, name in PARTS:
-        ms[label] = 1e3 * total.get(name, 0.0) / steps
-    ms['rest of the loop'] = 1e3 * loop / steps - sum(ms.values())
-    ms['step'] = 1e3 * loop / steps
+    ms = parts_per_step(out, counter[0].wall, steps)
     n = counter[0].particle_steps / float(steps)
     shutil.rmtree(out, ignore_errors=True)
     return ms, n

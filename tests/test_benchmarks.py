@@ -111,7 +111,8 @@ def test_scaled_cells_enlarges_the_search_cells():
 def test_long_run_cost_tiny(tmp_path, run):
     """The long-run cost estimate on a 6-step adaptive run of the small wet
     film: it reads the run's options, restarts from its saved states and
-    integrates the per-step cost over the run."""
+    integrates the per-step cost over the run; ``--profile`` adds each
+    part's share of a step."""
     import long_run_cost
     cls = long_run_cost.scene_class('tiny')
     run_dir = tmp_path / 'run'
@@ -125,7 +126,7 @@ def test_long_run_cost_tiny(tmp_path, run):
         '1.2', '--tf', '0.001']
     result = long_run_cost.main([str(run_dir), '--size', 'tiny',
                                  '--samples', '3', '--steps', '2',
-                                 '--with', '--merge-every 3',
+                                 '--with', '--merge-every 3', '--profile',
                                  '--results', str(tmp_path)])
     saved = json.loads((tmp_path / 'long_run_cost_wet_paper_cr1.2.json')
                        .read_text())
@@ -143,6 +144,13 @@ def test_long_run_cost_tiny(tmp_path, run):
     assert 1 < est['ideal_speedup']
     assert est['adaptive_wall_time'] > 0 and est['reference_wall_time'] > 0
     assert result['logged']['segments'] == 1
+    # --profile: every part of every timed step took time, and the profiled
+    # parts fit within the timed stepping loop
+    for s in saved['samples'] + saved['reference']:
+        ms = s['ms_per_step']
+        assert set(ms) == {'equations', 'domain update', 'neighbour search',
+                           'post-step tools', 'rest of the loop', 'step'}
+        assert all(v > 0 for v in ms.values()), ms
     assert [o['iteration'] for o in result['logged']['outputs']] == [0, 2, 4,
                                                                      6]
 
