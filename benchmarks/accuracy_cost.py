@@ -19,6 +19,10 @@ phase, splits and merges, and the error against the reference:
 * ``perimeter_ratio``: interface length over the reference's on the same
   grid (above 1: a rougher, noisier interface; used for Eq. 8 vs Eq. 9
   with ``--h-compare``);
+* ``roughness``: the run's own interface noise, with no reference: the
+  interface length over that of the colour function smoothed on the
+  finest spacing, minus one (``metrics.interface_roughness``), averaged
+  over the compared times (the reference's own is in its row);
 * mass drift per phase (relative).
 
 Efficiency = (speed-up vs the reference) / (particle-steps of the
@@ -262,13 +266,16 @@ def relative_error(a, r):
 def errors(scene, rec, snaps, ref_rec, ref_snaps):
     """Errors of one run against the reference run at the reference's
     output times (the first, initial, output is skipped)."""
-    from pysph_adaptive.metrics import (grid, interface_length, liquid_mask,
+    from pysph_adaptive.metrics import (colour_grid, grid, interface_length,
+                                        interface_roughness,
                                         mean_interface_distance)
     x0, x1, y0, y1 = scene['extent']
     gx, gy = grid(x0, x1, y0, y1, scene['cell'])
+    finest = min(scene['spacing'].values())
+    periodic = scene['periodic_x'] is not None
     by_t = {round(s['solver_data']['t'], 12): s for s in snaps}
     meas = {round(m['t'], 12): m for m in rec['measures']}
-    dist, front, rough, times = [], [], [], []
+    dist, front, rough, noise, times = [], [], [], [], []
     quantity = {}
     for ref, ref_m in zip(ref_snaps[1:], ref_rec['measures'][1:]):
         t = round(ref['solver_data']['t'], 12)
@@ -276,8 +283,10 @@ def errors(scene, rec, snaps, ref_rec, ref_snaps):
             continue
         times.append(t)
         a, r = by_t[t]['arrays'], ref['arrays']
-        ma = liquid_mask(a['liquid'], gx, gy, scene['periodic_x'])
-        mr = liquid_mask(r['liquid'], gx, gy, scene['periodic_x'])
+        ca = colour_grid(a['liquid'], gx, gy, scene['periodic_x'])
+        ma = ca > 0.5
+        mr = colour_grid(r['liquid'], gx, gy, scene['periodic_x']) > 0.5
+        noise.append(interface_roughness(ca, scene['cell'], finest, periodic))
         dist.append(mean_interface_distance(ma, mr, scene['cell']))
         rough.append(interface_length(ma, 1.0) /
                      max(interface_length(mr, 1.0), 1.0))
@@ -295,6 +304,7 @@ def errors(scene, rec, snaps, ref_rec, ref_snaps):
                interface_final=float(dist[-1]) if dist else float('nan'),
                front=mean(front),
                perimeter_ratio=mean(rough),
+               roughness=mean(noise),
                compared_times=len(dist), times=times)
     # Each measured quantity: the mean absolute difference over the compared
     # times where both runs define it (before the impact a crown height is
@@ -458,14 +468,16 @@ def main(argv=None):
         json.dump(result, fp, indent=1)
     print('accuracy_cost: wrote', fname)
     names = sorted(k + '_rel_final' for k in ref['measures'][0] if k != 't')
-    print('%-18s %9s %7s %12s %8s %9s %8s %10s' % (
+    print('%-18s %9s %7s %12s %8s %9s %8s %10s %10s' % (
         'run', 'wall(s)', 'steps', 'part-steps', 'speedup', 'ideal',
-        'effic.', 'iface(mm)') + ''.join(' %14s' % n for n in names))
+        'effic.', 'iface(mm)', 'roughness') + ''.join(' %14s' % n
+                                                    for n in names))
     for r in results:
-        print('%-18s %9.1f %7d %12.4g %8.2f %9.2f %8.2f %10.4f' % (
+        print('%-18s %9.1f %7d %12.4g %8.2f %9.2f %8.2f %10.4f %10.4f' % (
             r['label'], r['wall_time'], r['steps'], r['particle_steps'],
             r['speedup_vs_reference'], r['ideal_speedup'], r['efficiency'],
-            r['error']['interface'] * 1e3) + ''.join(
+            r['error']['interface'] * 1e3,
+            r['error'].get('roughness', np.nan)) + ''.join(
                 ' %14.3g' % r['error'].get(n, np.nan) for n in names))
     if opts.plot_dir and not opts.max_steps:
         os.makedirs(opts.plot_dir, exist_ok=True)

@@ -11,6 +11,16 @@ by the area of the symmetric difference of their liquid regions divided by
 the length of the reference interface: the **mean interface distance**
 (m).  It is zero for identical interfaces and equals the offset for a
 shifted straight interface.
+
+A run's interface noise is measured on its own, without a reference, by
+the **interface roughness** (:func:`interface_roughness`): the length of
+the c = 1/2 contour over the length of the same contour after c is
+smoothed with a Gaussian of a given width (the finest particle spacing by
+default), minus one.  Wiggles shorter than the width add to the first
+length and not to the second; the interface's large-scale shape, which
+differs between runs for physical reasons, cancels.  It is about zero for
+an interface smooth on that scale (a circle of radius R: about
+(w / R)^2 / 2) and grows with the amplitude and number of short wiggles.
 """
 import numpy as np
 from scipy.spatial import cKDTree
@@ -55,15 +65,46 @@ def colour_function(x, y, m, rho, h, gx, gy, box_x=None):
     return c
 
 
-def liquid_mask(pa_like, gx, gy, box_x=None):
-    """Boolean grid of the liquid region (colour function > 1/2).
-
-    ``pa_like`` is a ParticleArray or a dict of arrays (both have ``get``).
-    """
+def colour_grid(pa_like, gx, gy, box_x=None):
+    """The liquid colour function of a ParticleArray (or a dict of arrays:
+    both have ``get``) on the grid ``gx, gy``, with their shape."""
     get = pa_like.get
     c = colour_function(get('x'), get('y'), get('m'), get('rho'), get('h'),
                         gx, gy, box_x)
-    return (c > 0.5).reshape(np.shape(gx))
+    return c.reshape(np.shape(gx))
+
+
+def liquid_mask(pa_like, gx, gy, box_x=None):
+    """Boolean grid of the liquid region (colour function > 1/2)."""
+    return colour_grid(pa_like, gx, gy, box_x) > 0.5
+
+
+def contour_length(field, cell, level=0.5):
+    """Length of the ``level`` contour of a grid field with square cells of
+    side ``cell`` (marching squares, as matplotlib draws contours)."""
+    import contourpy
+    lines = contourpy.contour_generator(
+        z=np.asarray(field, float), line_type='Separate').lines(level)
+    return cell * float(sum(np.hypot(*np.diff(seg, axis=0).T).sum()
+                            for seg in lines))
+
+
+def interface_roughness(c, cell, width, periodic_x=False):
+    """Interface roughness of a colour-function grid ``c`` (index [iy, ix],
+    square cells of side ``cell``): the c = 1/2 contour length over that of
+    c smoothed by a Gaussian of standard deviation ``width`` (m), minus one
+    (module docstring).  ``periodic_x`` wraps the smoothing in x.  NaN if
+    the smoothed field has no interface."""
+    from scipy.ndimage import gaussian_filter
+    if not width > 0:
+        raise ValueError('width must be > 0, got %r' % width)
+    smooth = gaussian_filter(np.asarray(c, float), width / cell,
+                             mode=('nearest', 'wrap' if periodic_x else
+                                   'nearest'))
+    ref = contour_length(smooth, cell)
+    if ref == 0.0:
+        return float('nan')
+    return contour_length(c, cell) / ref - 1.0
 
 
 def interface_length(mask, cell):

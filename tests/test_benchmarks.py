@@ -55,6 +55,9 @@ def test_accuracy_cost_wet_tiny(tmp_path):
     # 0.2 mm against 0.05 mm: the drop's outline differs measurably.
     assert coarse['error']['interface'] > 1e-5
     assert coarse['error']['crown_width_mm'] > 0.0
+    # The coarse lattice's outline is the rougher one on the finest scale
+    # (measured 0.0075 against 0.0027).
+    assert coarse['error']['roughness'] > 2 * ref['error']['roughness'] > 0
     for r in result['runs']:
         assert len(r['measures']) == 5          # initial + 4 compared times
         assert abs(r['mass_drift_liquid']) < 1e-12
