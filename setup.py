@@ -13,7 +13,8 @@ setup(
     python_requires='>=3.9',
     install_requires=[
         'pysph==1.0b2', 'compyle>=0.9.1', 'cyarray>=1.2', 'numpy>=2,<3',
-        'Cython>=3', 'h5py', 'scipy', 'matplotlib', 'setuptools', 'mako',
+        'Cython>=3', 'h5py', 'scipy', 'matplotlib', 'contourpy', 'setuptools',
+        'mako',
     ],
     extras_require={'test': ['pytest']},
     entry_points={'console_scripts': [
