@@ -373,7 +373,13 @@ def main(argv=None):
                    help='comma-separated labels to run (default: all)')
     p.add_argument('--h-compare', action='store_true',
                    help='also run adaptive C_r = 1.1 with the Eq. (8) '
-                   'h-update (interface noise, Figs. 8-9)')
+                   'h-update (Fig. 8), and the middle uniform level with '
+                   'Eq. (8) and with constant h (Fig. 9); compare their '
+                   'roughness')
+    p.add_argument('--tf', type=float, default=None,
+                   help='end time (s) instead of the scene\'s (quick wet '
+                   'film 0.25 ms; Fig. 8 is at 1 ms, Fig. 9 at 2 ms); the '
+                   'compared times divide it evenly')
     p.add_argument('--max-steps', type=int, default=0,
                    help='EXTRAPOLATION: run every case for this many steps '
                    'only and scale its wall time, steps and particle-steps '
@@ -392,11 +398,22 @@ def main(argv=None):
     opts = p.parse_args(argv)
     opts.size = opts.size or 'quick'
     scene = SCENES[opts.scene](opts.size)
+    if opts.tf is not None:
+        if not opts.tf > 0:
+            p.error('--tf must be > 0, got %g' % opts.tf)
+        k = scene['base'].index('--tf')
+        scene['base'][k + 1] = scene['tf'] = opts.tf
     work = tempfile.mkdtemp(prefix='accuracy_cost_')
     runs = list(scene['runs'])
     if opts.h_compare:
         base = dict(runs)['adaptive Cr=1.1']
         runs.append(('adaptive Cr=1.1 eq8', base + ['--h-update', 'eq8']))
+        # Fig. 9: a uniform run with each h-update (Eq. 9 is the default)
+        mid = sorted(scene['spacing'])[1]
+        uniform = dict(runs)['uniform L%d' % mid]
+        for h in ('eq8', 'constant'):
+            runs.append(('uniform L%d %s' % (mid, h),
+                         uniform + ['--h-update', h]))
     if opts.only:
         keep = opts.only.split(',')
         runs = [r for r in runs if r[0] in keep or r[0] == scene['reference']]

@@ -4,6 +4,9 @@ import json
 import os
 import sys
 
+import numpy as np
+import pytest
+
 from pysph_adaptive.adaptivity import TOOL_PARTS
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -69,6 +72,31 @@ def test_accuracy_cost_wet_tiny(tmp_path):
     assert ad['particle_steps'] < ref['particle_steps']
     assert 0 < ad['RN_gas']['mean'] < 1
     assert (tmp_path / 'accuracy_cost_wet_tiny.json').exists()
+
+
+def test_accuracy_cost_h_compare_and_end_time(tmp_path):
+    """``--h-compare`` adds the Eq. (8) adaptive run and the middle uniform
+    level with Eq. (8) and constant h; ``--tf`` sets the end time, and the
+    runs are compared at times dividing it."""
+    import accuracy_cost
+    result = accuracy_cost.main([
+        '--tiny', '--h-compare', '--tf', '1e-6', '--outputs', '2', '--only',
+        'uniform L1 eq8,uniform L1 constant', '--results', str(tmp_path),
+        '--plot-dir', str(tmp_path)])
+    runs = {r['label']: r for r in result['runs']}
+    assert list(runs) == ['uniform L2', 'uniform L1 eq8',
+                          'uniform L1 constant']
+    for label, h in (('uniform L1 eq8', 'eq8'),
+                     ('uniform L1 constant', 'constant')):
+        args = runs[label]['args']
+        assert args[args.index('--h-update') + 1] == h
+    assert result['tf'] == 1e-6
+    for r in runs.values():
+        assert r['t_reached'] == pytest.approx(1e-6, rel=1e-6)
+        assert [m['t'] for m in r['measures'][1:]] == pytest.approx(
+            [5e-7, 1e-6], rel=1e-6)
+        assert r['error']['compared_times'] == 2
+        assert np.isfinite(r['error']['roughness'])
 
 
 def test_nnps_cost_tiny(tmp_path):
