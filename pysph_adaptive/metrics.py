@@ -15,8 +15,8 @@ shifted straight interface.
 A run's interface noise is measured on its own, without a reference, by
 the **interface roughness** (:func:`interface_roughness`): the length of
 the c = 1/2 contour over the length of the same contour after c is
-smoothed with a Gaussian of a given width (the finest particle spacing by
-default), minus one.  Wiggles shorter than the width add to the first
+smoothed with a Gaussian of a given width (``benchmarks/accuracy_cost.py``
+uses the finest particle spacing), minus one.  Wiggles shorter than the width add to the first
 length and not to the second; the interface's large-scale shape, which
 differs between runs for physical reasons, cancels.  It is about zero for
 an interface smooth on that scale (a circle of radius R: about
