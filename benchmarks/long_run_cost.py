@@ -179,7 +179,10 @@ def time_steps(cls, label, args, steps, start, openmp, work, profile=False):
     if profile:
         from compyle.profile import get_profile_info
         get_profile_info().clear()     # PySPH's profile adds up over runs
-    rec, _ = run_one(scene, label, args + ['--max-steps', start + steps] +
+    # --tf 1: a state saved at the end time, the last sample of a finished
+    # run, steps on; --max-steps ends every timed run.
+    rec, _ = run_one(scene, label, args + ['--max-steps', start + steps,
+                                           '--tf', 1.0] +
                      (['--profile'] if profile else []), out, openmp,
                      10 ** 9)
     done = rec['steps'] - start
