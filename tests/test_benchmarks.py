@@ -186,6 +186,23 @@ def test_long_run_cost_tiny(tmp_path, run):
                                                                      6]
 
 
+def test_long_run_cost_times_a_finished_run(tmp_path, run):
+    """A run that reached its end time: its last state, saved at the end
+    time, is timed too (the timed runs step on past it)."""
+    import long_run_cost
+    run_dir = tmp_path / 'run'
+    run(long_run_cost.scene_class('tiny')(fname='drop_impact_wet'), run_dir,
+        '--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas', 1.2,
+        '--tf', 4e-8, '--pfreq', 1000)
+    result = long_run_cost.main([str(run_dir), '--size', 'tiny',
+                                 '--samples', '2', '--steps', '2',
+                                 '--results', str(tmp_path)])
+    assert result['reached']['finished']
+    last = result['samples'][-1]
+    assert last['start_iteration'] == result['reached']['iteration'] > 0
+    assert last['steps'] == 2
+
+
 def test_ghost_cost_tiny(tmp_path):
     """The ghost benchmark on a few calls: both updates run and the
     state has ghosts."""
