@@ -135,6 +135,47 @@ cdef inline long _scan_2d(double x, double y, double z, double hi,
     return n
 
 
+@cython.boundscheck(False)
+@cython.wraparound(False)
+@cython.cdivision(True)
+cdef inline void _line_max(double* src, double* dst, long base, long stride,
+                           int nd, int R, double* pre,
+                           double* suf) noexcept nogil:
+    """``dst[i] = max(src[i - R .. i + R])`` (clipped to 0 .. nd - 1) along
+    one line of ``nd`` values from ``base`` with ``stride``, in O(nd)
+    whatever R (van Herk / Gil-Werman): split the line into blocks of
+    k = 2R + 1; ``pre`` is the running maximum from each block's start,
+    ``suf`` the one to each block's end (or the line's); a window spans at
+    most two blocks.  Values are >= 0 (h, or 0 for an empty cell)."""
+    cdef int i, lo, hi, k = 2 * R + 1
+    cdef double v
+    for i in range(nd):
+        v = src[base + i * stride]
+        if i % k == 0 or v > pre[i - 1]:
+            pre[i] = v
+        else:
+            pre[i] = pre[i - 1]
+    for i in range(nd - 1, -1, -1):
+        v = src[base + i * stride]
+        if i == nd - 1 or (i + 1) % k == 0 or v > suf[i + 1]:
+            suf[i] = v
+        else:
+            suf[i] = suf[i + 1]
+    for i in range(nd):
+        lo = i - R if i - R > 0 else 0
+        hi = i + R if i + R < nd - 1 else nd - 1
+        if lo // k != hi // k:
+            v = suf[lo] if suf[lo] > pre[hi] else pre[hi]
+        elif lo % k == 0:
+            # One block from its start (a full block, or clipped at the
+            # line's end or at both ends).
+            v = pre[hi]
+        else:
+            # One block to the line's end (clipped there).
+            v = suf[lo]
+        dst[base + i * stride] = v
+
+
 cdef class FineCellNNPS(LinkedListNNPS):
     """Linked-list search with cells sized by the finest particle and a
     per-cell maximum h (module docstring)."""
@@ -334,13 +375,15 @@ cdef class FineCellNNPS(LinkedListNNPS):
 
     @cython.boundscheck(False)
     @cython.wraparound(False)
+    @cython.cdivision(True)
     cdef _window_max(self, int pa_index):
         """``window[c]``: the largest h of this array's particles in the
         cells within ``R = ceil(radius_scale * h_max / cell)`` of cell c (a
-        separable running maximum, one pass per direction).  Any particle j
-        of this array that is a neighbour of a particle i in cell c lies in
-        that window, so ``radius_scale * max(h_i, window[c])`` bounds the
-        search around i."""
+        separable running maximum, one pass per direction, each line of
+        cells in O(its length) whatever R: see ``_line_max``).  Any
+        particle j of this array that is a neighbour of a particle i in
+        cell c lies in that window, so ``radius_scale * max(h_i,
+        window[c])`` bounds the search around i."""
         cdef double* hm = (<DoubleArray>self.cell_hmaxs[pa_index]).data
         cdef DoubleArray win_arr = self.window_hmaxs[pa_index]
         cdef double* win = win_arr.data
@@ -348,13 +391,16 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef int R = <int>ceil(self.radius_scale *
                                self.array_hmax.data[pa_index] / self.cell_size)
         cdef long n = self.n_cells
+        cdef int longest = 1
+        cdef int d, nd
+        for d in range(self.dim):
+            if ncd[d] > longest:
+                longest = ncd[d]
         cdef DoubleArray tmp_arr = DoubleArray(n)
+        cdef DoubleArray pre_arr = DoubleArray(longest)
+        cdef DoubleArray suf_arr = DoubleArray(longest)
         cdef double* tmp = tmp_arr.data
-        cdef double* src
-        cdef double* dst
-        cdef double m
-        cdef long c, stride
-        cdef int d, ix, iy, iz, k, lo, hi, nd, pos
+        cdef long c, stride, outer, inner
         for c in range(n):
             win[c] = hm[c]
         for d in range(self.dim):
@@ -364,15 +410,10 @@ cdef class FineCellNNPS(LinkedListNNPS):
             stride = 1 if d == 0 else (ncd[0] if d == 1 else ncd[0] * ncd[1])
             for c in range(n):
                 tmp[c] = win[c]
-            for c in range(n):
-                pos = <int>((c // stride) % nd)
-                lo = pos - R if pos - R > 0 else 0
-                hi = pos + R if pos + R < nd - 1 else nd - 1
-                m = 0.0
-                for k in range(lo, hi + 1):
-                    if tmp[c + (k - pos) * stride] > m:
-                        m = tmp[c + (k - pos) * stride]
-                win[c] = m
+            for outer in range(n // (stride * nd)):
+                for inner in range(stride):
+                    _line_max(tmp, win, outer * stride * nd + inner, stride,
+                              nd, R, pre_arr.data, suf_arr.data)
 
     cpdef set_context(self, int src_index, int dst_index):
         LinkedListNNPS.set_context(self, src_index, dst_index)

@@ -117,3 +117,24 @@ def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path,
         a, b = last['coarsest'][ph], last['fine'][ph]
         for prop in ('x', 'y', 'u', 'v', 'rho', 'h'):
             assert np.array_equal(a.get(prop), b.get(prop)), (ph, prop)
+
+
+@pytest.mark.parametrize('seed', [1, 2])
+def test_window_maximum_is_the_brute_force_one(seed):
+    """The largest h within R cells of each cell (the bound on a query's
+    reach) equals a brute-force maximum filter of the cells' largest h,
+    for every array, including R larger than some lines of cells."""
+    from scipy.ndimage import maximum_filter
+    arrays = _arrays(seed)
+    fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0)
+    ncx, ncy = fine.ncells_per_dim.get(0), fine.ncells_per_dim.get(1)
+    reaches = []
+    for i, pa in enumerate(arrays):
+        hm = fine.cell_hmaxs[i].get_npy_array().reshape(ncy, ncx)
+        R = int(np.ceil(2.0 * pa.h.max() / fine.cell_size))
+        want = maximum_filter(hm, size=2 * R + 1, mode='constant', cval=0.0)
+        got = fine.window_hmaxs[i].get_npy_array().reshape(ncy, ncx)
+        reaches.append(R)
+        assert hm.max() > 0
+        assert np.array_equal(got, want), i
+    assert min(reaches) == 1 and max(reaches) >= 4
