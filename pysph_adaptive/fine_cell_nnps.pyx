@@ -296,8 +296,12 @@ cdef class FineCellNNPS(LinkedListNNPS):
     @cython.boundscheck(False)
     @cython.wraparound(False)
     cpdef _bin(self, int pa_index, UIntArray indices):
-        LinkedListNNPS._bin(self, pa_index, indices)
+        # PySPH's linked list (head of each cell, next of each particle, in
+        # the order of ``indices``, as LinkedListNNPS._bin makes it), the
+        # cells' counts and largest h, and the coarse levels, in one pass.
         cdef NNPSParticleArrayWrapper pa = self.pa_wrappers[pa_index]
+        cdef unsigned int* head = (<UIntArray>self.heads[pa_index]).data
+        cdef unsigned int* next = (<UIntArray>self.nexts[pa_index]).data
         cdef double* x = pa.x.data
         cdef double* y = pa.y.data
         cdef double* z = pa.z.data
@@ -329,6 +333,8 @@ cdef class FineCellNNPS(LinkedListNNPS):
             c = get_valid_cell_index(cx, cy, cz, self.ncells_per_dim.data,
                                      self.dim, self.n_cells)
             if c > -1:
+                next[i] = head[c]
+                head[c] = i
                 cnt[c] += 1
                 if h[i] > hm[c]:
                     hm[c] = h[i]
