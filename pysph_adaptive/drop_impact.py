@@ -192,20 +192,24 @@ class DropImpact(TwoPhaseApplication):
         """Crown height above the undisturbed surface and crown width.
 
         Height: how far the highest liquid particle outside the drop's
-        footprint (|x - x_c| > D/2) lies above the film's initial top row
-        (at H_f - dx/2).  Width: twice the largest |x - x_c| of liquid more
-        than one spacing above that row that belongs to a connected group
-        (neighbours within 2.5 dx) of at least ``CROWN_MIN_PARTICLES``
-        such particles.  A few film particles lifted far from the drop
-        (where the film's waves meet across the periodic boundary) are not
+        footprint (|x - x_c| > D/2 + 2 dx) lies above the film's initial
+        top row (at H_f - dx/2).  Width: the liquid more than one spacing
+        above that row, in connected groups (neighbours within 2.5 dx) of
+        at least ``CROWN_MIN_PARTICLES``; on each side of x_c the group
+        that holds the side's highest such particle is that side's crown
+        wall, and the width is twice the largest |x - x_c| in the crown
+        walls.  Anything lifted elsewhere and lower (film waves, which at
+        the finest spacing lift groups of many particles by a spacing, or
+        where the film's waves meet across the periodic boundary) is not
         the crown.  Before the impact the height is about 0 and the width
-        is the drop's diameter.
+        is the drop's diameter (the drop is the highest group on both
+        sides).
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')
         xc = 0.5 * self.width
         top_row = self.film - 0.5 * self.dx
-        out = np.abs(x - xc) > 0.5 * self.diameter
+        out = np.abs(x - xc) > 0.5 * self.diameter + 2 * self.dx
         height = (y[out].max() - top_row) if out.any() else np.nan
         above = y > top_row + self.dx
         if not above.any():
@@ -219,8 +223,14 @@ class DropImpact(TwoPhaseApplication):
                            shape=(len(pts), len(pts)))
         _, label = connected_components(graph, directed=False)
         size = np.bincount(label)
-        crown = size[label] >= CROWN_MIN_PARTICLES
-        if not crown.any():
+        big = size[label] >= CROWN_MIN_PARTICLES
+        if not big.any():
             return height, np.nan
+        walls = []
+        for side in (pts[:, 0] < xc, pts[:, 0] >= xc):
+            cand = np.flatnonzero(big & side)
+            if len(cand):
+                walls.append(label[cand[np.argmax(pts[cand, 1])]])
+        crown = np.isin(label, walls)
         width = 2 * np.abs(pts[crown, 0] - xc).max()
         return height, width

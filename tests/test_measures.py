@@ -30,3 +30,60 @@ def test_crown_width_ignores_a_lifted_film_particle_far_away():
     assert abs(height - (app.film + 4 * app.dx - (app.film - 0.5 * app.dx))) < 1e-12
     stray = _film_with_crown(app.dx, xc, app.film, 1.5e-3, stray_x=xc + 8e-3)
     assert abs(app.crown(stray)[1] - 3.0e-3) < 1e-12
+
+
+def _film(dx, width, film):
+    xs = np.arange(0.5 * dx, width, dx)
+    x, y = [a.ravel() for a in np.meshgrid(xs, np.arange(0.5 * dx, film, dx))]
+    return x, y
+
+
+def test_crown_width_ignores_film_waves_at_the_finest_spacing():
+    """At Level 3 a film wave lifts long rows of particles by more than a
+    spacing (connected groups far larger than CROWN_MIN_PARTICLES), also
+    across the periodic boundary; the crown walls are the highest lifted
+    groups on each side, so the width stays the crown's."""
+    app = DropImpactWet()
+    app.dx = 0.025e-3
+    dx, xc = app.dx, 0.5 * app.width
+    x, y = _film(dx, app.width, app.film)
+    # crown walls, 3 particles thick, 40 dx high, outer faces at xc -/+ 3 mm
+    wall_y = np.tile(app.film + dx * np.arange(1, 41), 3)
+    for side in (-1, 1):
+        wx = xc + side * (3e-3 - dx * np.repeat([0, 1, 2], 40))
+        x, y = np.r_[x, wx], np.r_[y, wall_y]
+    # a wave crest: two rows lifted by 1.5 and 2.5 dx over 2 mm next to
+    # each periodic edge (one wave across the boundary) and 1 mm mid-way
+    # between the crown and the edge on the right
+    for lo, hi in ((0.0, 2e-3), (app.width - 2e-3, app.width),
+                   (xc + 5e-3, xc + 6e-3)):
+        wx = np.arange(lo + 0.5 * dx, hi, dx)
+        for lift in (1.5, 2.5):
+            x, y = np.r_[x, wx], np.r_[y, np.full(len(wx), app.film + lift * dx)]
+    arrays = {'liquid': get_particle_array(name='liquid', x=x, y=y)}
+    height, width = app.crown(arrays)
+    assert abs(width - 6e-3) < 1e-12
+    assert abs(height - (app.film + 40 * dx - (app.film - 0.5 * dx))) < 1e-12
+
+
+def test_crown_before_the_impact_is_the_drop():
+    """A drop above the film, its edge particles jittered a little beyond
+    D/2: height about 0 (no liquid lifted outside the footprint), width
+    the drop's."""
+    app = DropImpactWet()
+    app.dx = 0.1e-3
+    dx, xc = app.dx, 0.5 * app.width
+    x, y = _film(dx, app.width, app.film)
+    film_top = y.max() - (app.film - 0.5 * dx)
+    g = np.arange(-0.5e-3 + 0.5 * dx, 0.5e-3, dx)
+    gx, gy = [a.ravel() for a in np.meshgrid(g, g)]
+    inside = gx**2 + gy**2 < (0.5e-3)**2
+    gx, gy = gx[inside], gy[inside]
+    gx = gx * (1 + 0.15 * (np.abs(gx) > 0.4e-3))  # edge particles past D/2
+    yc = app.film + 1e-3
+    x, y = np.r_[x, xc + gx], np.r_[y, yc + gy]
+    arrays = {'liquid': get_particle_array(name='liquid', x=x, y=y)}
+    height, width = app.crown(arrays)
+    assert abs(height - film_top) < 1e-12   # the film's top row, not the drop
+    assert abs(height) <= dx
+    assert abs(width - 2 * np.abs(gx).max()) < 1e-12
