@@ -41,6 +41,11 @@ def liquid_region(pts, film, centres, diameter):
 #: crown (or the drop) in :meth:`DropImpact.crown`.
 CROWN_MIN_PARTICLES = 10
 
+#: The crown width is measured over the part of the crown walls lifted by
+#: more than this fraction of their highest particle's lift
+#: (:meth:`DropImpact.crown`).
+CROWN_UPPER_FRACTION = 0.25
+
 
 class DropImpact(TwoPhaseApplication):
     """Drops falling on a liquid layer (or a dry wall) in air.
@@ -197,11 +202,13 @@ class DropImpact(TwoPhaseApplication):
         above that row, in connected groups (neighbours within 2.5 dx) of
         at least ``CROWN_MIN_PARTICLES``; on each side of x_c the group
         that holds the side's highest such particle is that side's crown
-        wall, and the width is twice the largest |x - x_c| in the crown
-        walls.  Anything lifted elsewhere and lower (film waves, which at
-        the finest spacing lift groups of many particles by a spacing, or
-        where the film's waves meet across the periodic boundary) is not
-        the crown.  Before the impact the height is about 0 and the width
+        wall, and the width is twice the largest |x - x_c| in the upper
+        part of the crown walls (lifted by more than
+        ``CROWN_UPPER_FRACTION`` of their highest lift).  Anything lifted
+        elsewhere and lower (film waves, which at the finest spacing lift
+        groups of many particles by a spacing, or where the film's waves
+        meet across the periodic boundary), and film lifted by a wave next
+        to a wall's foot, is not the crown.  Before the impact the height is about 0 and the width
         is the drop's diameter (the drop is the highest group on both
         sides).
         """
@@ -232,5 +239,9 @@ class DropImpact(TwoPhaseApplication):
             if len(cand):
                 walls.append(label[cand[np.argmax(pts[cand, 1])]])
         crown = np.isin(label, walls)
+        # Only the wall's upper part: film lifted by a wave next to its
+        # foot joins the group but is low.
+        lift = pts[:, 1] - top_row
+        crown &= lift > CROWN_UPPER_FRACTION * lift[crown].max()
         width = 2 * np.abs(pts[crown, 0] - xc).max()
         return height, width

@@ -55,8 +55,9 @@ def test_crown_width_ignores_film_waves_at_the_finest_spacing():
     # a wave crest: two rows lifted by 1.5 and 2.5 dx over 2 mm next to
     # each periodic edge (one wave across the boundary) and 1 mm mid-way
     # between the crown and the edge on the right
+    # and a wave from the left wall's foot to the left periodic edge
     for lo, hi in ((0.0, 2e-3), (app.width - 2e-3, app.width),
-                   (xc + 5e-3, xc + 6e-3)):
+                   (xc + 5e-3, xc + 6e-3), (0.0, xc - 3e-3)):
         wx = np.arange(lo + 0.5 * dx, hi, dx)
         for lift in (1.5, 2.5):
             x, y = np.r_[x, wx], np.r_[y, np.full(len(wx), app.film + lift * dx)]
