@@ -28,25 +28,19 @@ table of the cell counts answers "is any source particle in this block
 of cells?" with four lookups: the search returns at once when its whole
 block is empty and skips each empty row of cells.
 
-A coarse particle's query over fine cells visits many cells for few
-candidates (81 cells for about 45 candidates at a 4:1 spacing ratio).  In
-2D the search therefore also bins every array into coarser cells of 2, 4,
-... (powers of two up to ``n``) fine cells per side, and a query picks the
-level whose block of cells costs least by ``cell_cost * cells +
-candidates`` (both counted with the summed-area table).  The neighbours
-are the same at every level; only the work to find them differs.
-``cell_cost`` (default 2) is measured: on the quick wet film's adaptive
-C_r = 1.2 state, serial, gas-from-gas queries of the coarsest third of the
-gas took 571 ns each on fine cells only (``cell_cost = 0``), 358 ns with
-1, 333 ns with 2 and 309 ns with 4, while those of the middle third were
-fastest with 2 (394 ns against 431 and 416).
-
 In 2D the scan writes every candidate into the neighbour array and keeps
 it only if it is a neighbour (no branch on the distance test, whose
 outcome a processor cannot predict); room for all candidates of the block
-is reserved first.  On the same state this halved the time of a query:
-fine gas particles 553 -> 270 ns, coarse 727 -> 352 ns, and in uniform
-Level 2 345 -> 226 ns.
+is reserved first.  On the quick wet film's adaptive C_r = 1.2 state
+(serial, ``benchmarks/query_cost.py``) this roughly halved the time of a
+query, and in uniform Level 2 it took 345 -> 226 ns.
+
+Binning coarse particles also into coarser cells (2, 4 fine cells per
+side, the level picked per query by a cost model) made the coarse
+particles' queries about a third faster in such a sweep, but 300 steps
+of the same run, alternating, were no faster (5.07 against 5.08 ms per
+step on two threads; 38.4 against 38.9 ms on the paper-size state), so it
+is not used.
 
 Compiled at first use with compyle, like PySPH's equations, and cached in
 ``~/.pysph/source``; see :mod:`pysph_adaptive.nnps`.
@@ -70,10 +64,6 @@ cdef inline double _gap(double x, double lo, double size) noexcept nogil:
     return 0.0
 
 
-#: Most coarse levels (cells of 2, 4, 8, ... fine cells per side).
-DEF MAX_LEVELS = 4
-
-
 cdef inline int _block(int* t, int w, int x0, int x1, int y0,
                        int y1) noexcept nogil:
     """Particles in the fine cells (x0..x1, y0..y1), from the summed-area
@@ -88,39 +78,32 @@ cdef inline int _block(int* t, int w, int x0, int x1, int y0,
 cdef inline long _scan_2d(double x, double y, double z, double hi,
                           double rs2, double* s_x, double* s_y, double* s_z,
                           double* s_h, unsigned int* head,
-                          unsigned int* next, double* hm, int f, double csf,
-                          double x_lo, double y_lo, int X0, int X1, int Y0,
-                          int Y1, int NCX, int* t, int w, int ncx, int ncy,
+                          unsigned int* next, double* hm, double cs,
+                          double x_lo, double y_lo, int x0, int x1, int y0,
+                          int y1, int ncx, int* t, int w,
                           unsigned int* out, long n) noexcept nogil:
-    """Append to ``out`` (from index n; room reserved) every source j in
-    the cells (X0..X1, Y0..Y1) of the level with ``f`` fine cells per side
-    (cell size ``csf``, ``NCX`` cells per row) with ``|x_ij|^2 < rs2
-    max(h_i, h_j)^2``; returns the new length."""
-    cdef int IY, IX, fx0, fx1, fy0, fy1
+    """Append to ``out`` (from index n; room reserved for every particle
+    of the block) every source j in the cells (x0..x1, y0..y1) with
+    ``|x_ij|^2 < rs2 max(h_i, h_j)^2``; returns the new length.  Every
+    candidate is written and the end advanced only for a neighbour: no
+    branch on the distance test."""
+    cdef int iy, ix
     cdef long row
     cdef unsigned int j
     cdef double gx, gy, hc, dx, dy, dz, xij2, hi2 = rs2 * hi * hi
-    fx0 = X0 * f
-    fx1 = X1 * f + f - 1
-    if fx1 > ncx - 1:
-        fx1 = ncx - 1
-    for IY in range(Y0, Y1 + 1):
-        # Skip a row of cells with no source particle.
-        fy0 = IY * f
-        fy1 = fy0 + f - 1
-        if fy1 > ncy - 1:
-            fy1 = ncy - 1
-        if _block(t, w, fx0, fx1, fy0, fy1) == 0:
+    for iy in range(y0, y1 + 1):
+        # Skip a row of the block with no source particle.
+        if _block(t, w, x0, x1, iy, iy) == 0:
             continue
-        gy = _gap(y, y_lo + IY * csf, csf)
-        row = <long>IY * NCX
-        for IX in range(X0, X1 + 1):
-            j = head[row + IX]
+        gy = _gap(y, y_lo + iy * cs, cs)
+        row = <long>iy * ncx
+        for ix in range(x0, x1 + 1):
+            j = head[row + ix]
             if j == UINT_MAX:
                 continue
             # Skip the cell if none of its particles can reach i.
-            hc = hm[row + IX] if hm[row + IX] > hi else hi
-            gx = _gap(x, x_lo + IX * csf, csf)
+            hc = hm[row + ix] if hm[row + ix] > hi else hi
+            gx = _gap(x, x_lo + ix * cs, cs)
             if gx * gx + gy * gy >= rs2 * hc * hc:
                 continue
             while j != UINT_MAX:
@@ -128,7 +111,6 @@ cdef inline long _scan_2d(double x, double y, double z, double hi,
                 dy = s_y[j] - y
                 dz = s_z[j] - z
                 xij2 = dx * dx + dy * dy + dz * dz
-                # Branch-free: write j, keep it only if it is a neighbour.
                 out[n] = j
                 n += (xij2 < hi2) | (xij2 < rs2 * s_h[j] * s_h[j])
                 j = next[j]
@@ -188,17 +170,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
     cdef public int max_divisions    # most cells per side of PySPH's cell
     cdef public int divisions        # cells per side of PySPH's cell, now
     cdef public double divided_cell  # the cell size set by the last update
-    cdef public double cell_cost     # a cell visit, in candidate tests
-    cdef public int n_levels         # coarse levels now (2D only)
-    cdef public list level_heads     # [level][array]: head of each cell
-    cdef public list level_nexts     # [level][array]: next of a particle
-    cdef public list level_hmaxs     # [level][array]: max h in each cell
-    cdef int lev_factor[MAX_LEVELS]  # fine cells per side of a cell
-    cdef int lev_ncx[MAX_LEVELS]     # cells along x
-    cdef int lev_ncy[MAX_LEVELS]     # cells along y
-    cdef unsigned int* cur_lhead[MAX_LEVELS]
-    cdef unsigned int* cur_lnext[MAX_LEVELS]
-    cdef double* cur_lhm[MAX_LEVELS]
     cdef DoubleArray cur_hmax, cur_window
     cdef IntArray cur_table
     cdef double cur_src_hmax
@@ -206,21 +177,11 @@ cdef class FineCellNNPS(LinkedListNNPS):
     def __init__(self, int dim, list particles, double radius_scale=2.0,
                  int ghost_layers=1, domain=None, bint fixed_h=False,
                  bint cache=False, bint sort_gids=False,
-                 int max_divisions=8, double cell_cost=2.0):
+                 int max_divisions=8):
         if not max_divisions >= 1:
             raise ValueError('max_divisions must be >= 1, got %r'
                              % max_divisions)
-        if not cell_cost >= 0:
-            raise ValueError('cell_cost must be >= 0, got %r' % cell_cost)
         self.max_divisions = max_divisions
-        self.cell_cost = cell_cost
-        self.n_levels = 0
-        self.level_heads = [[UIntArray() for i in range(len(particles))]
-                            for k in range(MAX_LEVELS)]
-        self.level_nexts = [[UIntArray() for i in range(len(particles))]
-                            for k in range(MAX_LEVELS)]
-        self.level_hmaxs = [[DoubleArray() for i in range(len(particles))]
-                            for k in range(MAX_LEVELS)]
         self.divisions = 1
         self.divided_cell = -1.0
         self.cell_hmaxs = [DoubleArray() for i in range(len(particles))]
@@ -265,40 +226,13 @@ cdef class FineCellNNPS(LinkedListNNPS):
                 cnt.data[c] = 0
             (<DoubleArray>self.window_hmaxs[i]).resize(self.n_cells)
             self.array_hmax.data[i] = 0.0
-        # Coarse levels: 2, 4, ... fine cells per side, up to the cells per
-        # side of PySPH's cell; 2D only (the level choice uses the
-        # summed-area table).
-        cdef int k, f = 2
-        cdef long nc
-        cdef UIntArray head
-        cdef DoubleArray lhm
-        self.n_levels = 0
-        if self.dim != 2:
-            return
-        # (Powers of two, so that _bin finds a level's cell by a shift.)
-        while f <= self.divisions and self.n_levels < MAX_LEVELS:
-            k = self.n_levels
-            self.lev_factor[k] = f
-            self.lev_ncx[k] = (self.ncells_per_dim.data[0] + f - 1) // f
-            self.lev_ncy[k] = (self.ncells_per_dim.data[1] + f - 1) // f
-            nc = <long>self.lev_ncx[k] * self.lev_ncy[k]
-            for i in range(self.narrays):
-                head = self.level_heads[k][i]
-                head.resize(nc)
-                lhm = self.level_hmaxs[k][i]
-                lhm.resize(nc)
-                for c in range(nc):
-                    head.data[c] = UINT_MAX
-                    lhm.data[c] = 0.0
-            self.n_levels += 1
-            f *= 2
 
     @cython.boundscheck(False)
     @cython.wraparound(False)
     cpdef _bin(self, int pa_index, UIntArray indices):
         # PySPH's linked list (head of each cell, next of each particle, in
         # the order of ``indices``, as LinkedListNNPS._bin makes it), the
-        # cells' counts and largest h, and the coarse levels, in one pass.
+        # cells' counts and largest h, in one pass.
         cdef NNPSParticleArrayWrapper pa = self.pa_wrappers[pa_index]
         cdef unsigned int* head = (<UIntArray>self.heads[pa_index]).data
         cdef unsigned int* next = (<UIntArray>self.nexts[pa_index]).data
@@ -314,18 +248,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef int cx, cy, cz
         cdef long c
         cdef size_t k, i
-        # The coarse levels' lists (cells of 2^(l+1) fine cells per side).
-        cdef int nl = self.n_levels, l
-        cdef unsigned int* lhead[MAX_LEVELS]
-        cdef unsigned int* lnext[MAX_LEVELS]
-        cdef double* lhm[MAX_LEVELS]
-        cdef UIntArray next_arr
-        for l in range(nl):
-            lhead[l] = (<UIntArray>self.level_heads[l][pa_index]).data
-            lhm[l] = (<DoubleArray>self.level_hmaxs[l][pa_index]).data
-            next_arr = self.level_nexts[l][pa_index]
-            next_arr.resize(pa.get_number_of_particles())
-            lnext[l] = next_arr.data
         for k in range(indices.length):
             i = indices.data[k]
             find_cell_id_raw(x[i] - xmin[0], y[i] - xmin[1], z[i] - xmin[2],
@@ -338,13 +260,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
                 cnt[c] += 1
                 if h[i] > hm[c]:
                     hm[c] = h[i]
-                for l in range(nl):
-                    c = (<long>(cy >> (l + 1))) * self.lev_ncx[l] + \
-                        (cx >> (l + 1))
-                    lnext[l][i] = lhead[l][c]
-                    lhead[l][c] = i
-                    if h[i] > lhm[l][c]:
-                        lhm[l][c] = h[i]
             if h[i] > hmax:
                 hmax = h[i]
         self.array_hmax.data[pa_index] = hmax
@@ -427,14 +342,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
         self.cur_window = self.window_hmaxs[src_index]
         self.cur_table = self.count_tables[src_index]
         self.cur_src_hmax = self.array_hmax.data[src_index]
-        cdef int k
-        for k in range(self.n_levels):
-            self.cur_lhead[k] = (
-                <UIntArray>self.level_heads[k][src_index]).data
-            self.cur_lnext[k] = (
-                <UIntArray>self.level_nexts[k][src_index]).data
-            self.cur_lhm[k] = (
-                <DoubleArray>self.level_hmaxs[k][src_index]).data
 
     @cython.boundscheck(False)
     @cython.wraparound(False)
@@ -468,9 +375,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
         cdef int* t = NULL
         cdef bint use_table
         cdef long cell, orig_length = nbrs.length
-        cdef long total = 0, bound = 0, count, new_length
-        cdef double cost, c_cost
-        cdef int level, k, f, lx0, lx1, ly0, ly1, fx1, fy1
+        cdef long total = 0, new_length
         cdef unsigned int j
 
         find_cell_id_raw(x - xmin[0], y - xmin[1], z - xmin[2], cs,
@@ -500,43 +405,14 @@ cdef class FineCellNNPS(LinkedListNNPS):
             if total == 0:
                 return
         if dim == 2:
-            # The level whose block of cells costs least to scan.
-            level = -1
-            cost = self.cell_cost * (x1 - x0 + 1) * (y1 - y0 + 1) + total
-            for k in range(self.n_levels):
-                f = self.lev_factor[k]
-                lx0 = x0 // f
-                lx1 = x1 // f
-                ly0 = y0 // f
-                ly1 = y1 // f
-                fx1 = lx1 * f + f - 1
-                fy1 = ly1 * f + f - 1
-                count = _block(t, w, lx0 * f,
-                               fx1 if fx1 < ncd[0] - 1 else ncd[0] - 1,
-                               ly0 * f,
-                               fy1 if fy1 < ncd[1] - 1 else ncd[1] - 1)
-                c_cost = self.cell_cost * (lx1 - lx0 + 1) * (ly1 - ly0 + 1) \
-                    + count
-                if c_cost < cost:
-                    cost, level, bound = c_cost, k, count
-            if level < 0:
-                bound = total
-            # Room for every candidate, so the scan appends without checks.
-            if orig_length + bound > nbrs.alloc:
-                nbrs.c_reserve(max(orig_length + bound, 2 * nbrs.alloc))
-            if level < 0:
-                new_length = _scan_2d(
-                    x, y, z, hi, rs * rs, s_x, s_y, s_z, s_h, head, next, hm,
-                    1, cs, xmin[0], xmin[1], x0, x1, y0, y1, ncd[0], t, w,
-                    ncd[0], ncd[1], nbrs.data, orig_length)
-            else:
-                f = self.lev_factor[level]
-                new_length = _scan_2d(
-                    x, y, z, hi, rs * rs, s_x, s_y, s_z, s_h,
-                    self.cur_lhead[level], self.cur_lnext[level],
-                    self.cur_lhm[level], f, f * cs, xmin[0], xmin[1],
-                    x0 // f, x1 // f, y0 // f, y1 // f, self.lev_ncx[level],
-                    t, w, ncd[0], ncd[1], nbrs.data, orig_length)
+            # Room for every particle of the block, so that the scan
+            # writes without checks.
+            if orig_length + total > nbrs.alloc:
+                nbrs.c_reserve(max(orig_length + total, 2 * nbrs.alloc))
+            new_length = _scan_2d(
+                x, y, z, hi, rs * rs, s_x, s_y, s_z, s_h, head, next, hm, cs,
+                xmin[0], xmin[1], x0, x1, y0, y1, ncd[0], t, w, nbrs.data,
+                orig_length)
             nbrs.c_resize(new_length)   # sets the numpy view's length too
             if self.sort_gids:
                 self._sort_neighbors(&nbrs.data[orig_length],

@@ -267,3 +267,19 @@ def test_reorder_cost_tiny(tmp_path, run):
     assert row['case'] == 'state 4'
     assert row['sorted']['steps'] == row['as_built']['steps'] == 6
     assert (tmp_path / 'reorder_cost_state_serial.json').exists()
+
+
+def test_query_cost_tiny(tmp_path):
+    """The query benchmark runs; uniform Level 2's gas is all in the finest
+    third, the adaptive gas in all three, with as many neighbours per
+    query as PySPH's search finds."""
+    import query_cost
+    rows = query_cost.main(['--repeat', '1', '--results', str(tmp_path)])
+    uniform, adaptive = rows
+    assert uniform['state'] == 'uniform L2'
+    assert list(uniform['thirds']) == ['finest']
+    assert list(adaptive['thirds']) == ['finest', 'middle', 'coarsest']
+    for r in rows:
+        for v in r['thirds'].values():
+            assert v['ns_per_query'] > 0 and v['neighbours_per_query'] > 10
+    assert (tmp_path / 'query_cost_serial.json').exists()

@@ -41,27 +41,19 @@ def _neighbours(nnps, arrays):
     return out
 
 
-@pytest.mark.parametrize('cell_cost', [0.0, 2.0, 1e9],
-                         ids=['fine-cells-only', 'default', 'coarsest-cells'])
 @pytest.mark.parametrize('periodic', [False, True], ids=['box', 'periodic'])
-def test_fine_cells_find_the_linked_list_neighbours(periodic, cell_cost):
-    """The same neighbours whichever level of cells a query scans:
-    cell_cost 0 keeps every query on the finest cells, 1e9 sends every
-    query to the coarsest level."""
+def test_fine_cells_find_the_linked_list_neighbours(periodic):
     arrays = _arrays(1)
     kw = dict(xmin=0, xmax=1, ymin=0, ymax=0.5, periodic_in_x=True)
 
-    def search(cls, **extra):
+    def search(cls):
         dm = DomainManager(**kw) if periodic else None
-        return cls(dim=2, particles=arrays, radius_scale=2.0, domain=dm,
-                   **extra)
+        return cls(dim=2, particles=arrays, radius_scale=2.0, domain=dm)
     ll = search(LinkedListNNPS)
     ref = _neighbours(ll, arrays)
-    fine = search(fine_cell_nnps_class(), cell_cost=cell_cost)
-    # 0.044 / 0.01 -> the coarse cell is divided 4 times per side, and
-    # there are coarse levels of 2 and 4 fine cells per side.
+    fine = search(fine_cell_nnps_class())
+    # 0.044 / 0.01 -> the coarse cell is divided 4 times per side.
     assert fine.divisions == 4
-    assert fine.n_levels == 2
     assert fine.n_cells > 10 * ll.n_cells
     got = _neighbours(fine, arrays)
     assert got == ref
@@ -70,13 +62,6 @@ def test_fine_cells_find_the_linked_list_neighbours(periodic, cell_cost):
     cells = fine.cell_size
     fine.update()
     assert fine.cell_size == cells and _neighbours(fine, arrays) == ref
-
-
-def test_bad_cell_cost_is_refused():
-    pa = get_particle_array(name='a', x=[0.0], y=[0.0], h=[0.1])
-    with pytest.raises(ValueError, match='cell_cost'):
-        fine_cell_nnps_class()(dim=2, particles=[pa], radius_scale=2.0,
-                               cell_cost=-1.0)
 
 
 def test_uniform_h_keeps_pysph_cells():
@@ -123,7 +108,8 @@ def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path,
 def test_window_maximum_is_the_brute_force_one(seed):
     """The largest h within R cells of each cell (the bound on a query's
     reach) equals a brute-force maximum filter of the cells' largest h,
-    for every array, including R larger than some lines of cells."""
+    for every array (R = 1 and 4: lines of several blocks of 2R + 1 cells,
+    clipped at both ends)."""
     from scipy.ndimage import maximum_filter
     arrays = _arrays(seed)
     fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0)
