@@ -1,4 +1,4 @@
-"""What one neighbour query costs: uniform against adaptive, per third of the gas.
+"""What one neighbour query costs, uniform against adaptive, per third of gas.
 
 Usage::
 
@@ -122,8 +122,9 @@ def main(argv=None):
     os.makedirs(o.results, exist_ok=True)
     path = os.path.join(o.results, 'query_cost_serial.json')
     with open(path, 'w') as fp:
-        json.dump(dict(rows=rows, repeat=o.repeat, machine=machine(), threads=1,
-                       when=time.strftime('%Y-%m-%d')), fp, indent=1)
+        json.dump(dict(rows=rows, repeat=o.repeat, machine=machine(),
+                       threads=1, when=time.strftime('%Y-%m-%d')), fp,
+                  indent=1)
     print('wrote', path)
     return rows
 

@@ -208,9 +208,9 @@ class DropImpact(TwoPhaseApplication):
         elsewhere and lower (film waves, which at the finest spacing lift
         groups of many particles by a spacing, or where the film's waves
         meet across the periodic boundary), and film lifted by a wave next
-        to a wall's foot, is not the crown.  Before the impact the height is about 0 and the width
-        is the drop's diameter (the drop is the highest group on both
-        sides).
+        to a wall's foot, is not the crown.  Before the impact the height
+        is about 0 and the width is the drop's diameter (the drop is the
+        highest group on both sides).
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')

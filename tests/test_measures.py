@@ -60,7 +60,8 @@ def test_crown_width_ignores_film_waves_at_the_finest_spacing():
                    (xc + 5e-3, xc + 6e-3), (0.0, xc - 3e-3)):
         wx = np.arange(lo + 0.5 * dx, hi, dx)
         for lift in (1.5, 2.5):
-            x, y = np.r_[x, wx], np.r_[y, np.full(len(wx), app.film + lift * dx)]
+            x = np.r_[x, wx]
+            y = np.r_[y, np.full(len(wx), app.film + lift * dx)]
     arrays = {'liquid': get_particle_array(name='liquid', x=x, y=y)}
     height, width = app.crown(arrays)
     assert abs(width - 6e-3) < 1e-12
