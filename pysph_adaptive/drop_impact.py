@@ -41,9 +41,9 @@ def liquid_region(pts, film, centres, diameter):
 #: crown (or the drop) in :meth:`DropImpact.crown`.
 CROWN_MIN_PARTICLES = 10
 
-#: The crown width is measured over the part of the crown walls lifted by
-#: more than this fraction of their highest particle's lift
-#: (:meth:`DropImpact.crown`).
+#: The crown width is measured over the part of the crown walls (outside
+#: the drop's footprint) lifted by more than this fraction of their
+#: highest particle's lift (:meth:`DropImpact.crown`).
 CROWN_UPPER_FRACTION = 0.25
 
 
@@ -200,17 +200,19 @@ class DropImpact(TwoPhaseApplication):
         footprint (|x - x_c| > D/2 + 2 dx) lies above the film's initial
         top row (at H_f - dx/2).  Width: the liquid more than one spacing
         above that row, in connected groups (neighbours within 2.5 dx) of
-        at least ``CROWN_MIN_PARTICLES``; on each side of x_c the group
-        that holds the side's highest such particle is that side's crown
-        wall, and the width is twice the largest |x - x_c| in the upper
-        part of the crown walls (lifted by more than
-        ``CROWN_UPPER_FRACTION`` of their highest lift).  Anything lifted
-        elsewhere and lower (film waves, which at the finest spacing lift
-        groups of many particles by a spacing, or where the film's waves
-        meet across the periodic boundary), and film lifted by a wave next
-        to a wall's foot, is not the crown.  Before the impact the height
-        is about 0 and the width is the drop's diameter (the drop is the
-        highest group on both sides).
+        at least ``CROWN_MIN_PARTICLES``; outside the footprint, on each
+        side of x_c, the group that holds the side's highest such particle
+        is that side's crown wall, and the width is twice the largest
+        |x - x_c| in the upper part of the crown walls (outside the
+        footprint and lifted by more than ``CROWN_UPPER_FRACTION`` of
+        their highest lift there).  Anything lifted elsewhere and lower
+        (film waves, which at the finest spacing lift groups of many
+        particles by a spacing, or where the film's waves meet across the
+        periodic boundary), film lifted by a wave next to a wall's foot,
+        and the drop still above the crown just after the impact, are not
+        the crown.  Before the impact, with nothing lifted outside the
+        footprint, the height is about 0 and the width is that of the
+        highest group, the drop.
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')
@@ -233,15 +235,23 @@ class DropImpact(TwoPhaseApplication):
         big = size[label] >= CROWN_MIN_PARTICLES
         if not big.any():
             return height, np.nan
+        # Outside the footprint, on each side, the group of the highest
+        # particle is the crown wall; only its upper part counts (film
+        # lifted by a wave next to its foot joins the group but is low).
+        off = np.abs(pts[:, 0] - xc) > 0.5 * self.diameter + 2 * self.dx
+        lift = pts[:, 1] - top_row
         walls = []
         for side in (pts[:, 0] < xc, pts[:, 0] >= xc):
-            cand = np.flatnonzero(big & side)
+            cand = np.flatnonzero(big & side & off)
             if len(cand):
                 walls.append(label[cand[np.argmax(pts[cand, 1])]])
-        crown = np.isin(label, walls)
-        # Only the wall's upper part: film lifted by a wave next to its
-        # foot joins the group but is low.
-        lift = pts[:, 1] - top_row
-        crown &= lift > CROWN_UPPER_FRACTION * lift[crown].max()
+        if walls:
+            crown = np.isin(label, walls) & off
+            crown &= lift > CROWN_UPPER_FRACTION * lift[crown].max()
+        else:
+            # Nothing lifted outside the footprint (before the impact):
+            # the highest group, the drop.
+            crown = label == label[np.flatnonzero(big)[
+                np.argmax(pts[big, 1])]]
         width = 2 * np.abs(pts[crown, 0] - xc).max()
         return height, width

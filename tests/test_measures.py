@@ -89,3 +89,24 @@ def test_crown_before_the_impact_is_the_drop():
     assert abs(height - film_top) < 1e-12   # the film's top row, not the drop
     assert abs(height) <= dx
     assert abs(width - 2 * np.abs(gx).max()) < 1e-12
+
+
+def test_crown_just_after_the_impact_is_not_the_drop():
+    """Just after the impact the drop is still the highest liquid; the
+    lower sheets ejected outside its footprint are the crown."""
+    app = DropImpactWet()
+    app.dx = 0.1e-3
+    dx, xc = app.dx, 0.5 * app.width
+    x, y = _film(dx, app.width, app.film)
+    g = np.arange(-0.5e-3 + 0.5 * dx, 0.5e-3, dx)
+    gx, gy = [a.ravel() for a in np.meshgrid(g, g)]
+    inside = gx**2 + gy**2 < (0.5e-3)**2
+    x, y = np.r_[x, xc + gx[inside]], np.r_[y, app.film + 0.5e-3 + gy[inside]]
+    # two sheets 3 particles thick, 4 dx high, outer faces at xc -/+ 1.2 mm
+    sheet_y = np.tile(app.film + dx * np.arange(1, 5), 3)
+    for side in (-1, 1):
+        sx = xc + side * (1.2e-3 - dx * np.repeat([0, 1, 2], 4))
+        x, y = np.r_[x, sx], np.r_[y, sheet_y]
+    arrays = {'liquid': get_particle_array(name='liquid', x=x, y=y)}
+    height, width = app.crown(arrays)
+    assert abs(width - 2.4e-3) < 1e-12
