@@ -238,7 +238,7 @@ class DropImpact(TwoPhaseApplication):
         # Outside the footprint, on each side, the group of the highest
         # particle is the crown wall; only its upper part counts (film
         # lifted by a wave next to its foot joins the group but is low).
-        off = np.abs(pts[:, 0] - xc) > 0.5 * self.diameter + 2 * self.dx
+        off = out[above]
         lift = pts[:, 1] - top_row
         walls = []
         for side in (pts[:, 0] < xc, pts[:, 0] >= xc):

@@ -426,9 +426,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
             gz = _gap(z, xmin[2] + iz * cs, cs) if dim > 2 else 0.0
             for iy in range(y0, y1 + 1):
                 # Skip an empty row of the block.
-                if use_table and (
-                        t[(iy + 1) * w + x1 + 1] - t[iy * w + x1 + 1]
-                        - t[(iy + 1) * w + x0] + t[iy * w + x0]) == 0:
+                if use_table and _block(t, w, x0, x1, iy, iy) == 0:
                     continue
                 gy = _gap(y, xmin[1] + iy * cs, cs) if dim > 1 else 0.0
                 row = ncd[0] * (iy + ncd[1] * iz)
@@ -449,4 +447,3 @@ cdef class FineCellNNPS(LinkedListNNPS):
         if self.sort_gids:
             self._sort_neighbors(&nbrs.data[orig_length],
                                  nbrs.length - orig_length, s_gid)
-

@@ -271,8 +271,8 @@ def test_reorder_cost_tiny(tmp_path, run):
 
 def test_query_cost_tiny(tmp_path):
     """The query benchmark runs; uniform Level 2's gas is all in the finest
-    third, the adaptive gas in all three, with as many neighbours per
-    query as PySPH's search finds."""
+    band of h, the adaptive gas in all three, and every band's queries
+    find neighbours."""
     import query_cost
     rows = query_cost.main(['--repeat', '1', '--results', str(tmp_path)])
     uniform, adaptive = rows

@@ -52,12 +52,11 @@ def test_crown_width_ignores_film_waves_at_the_finest_spacing():
     for side in (-1, 1):
         wx = xc + side * (3e-3 - dx * np.repeat([0, 1, 2], 40))
         x, y = np.r_[x, wx], np.r_[y, wall_y]
-    # a wave crest: two rows lifted by 1.5 and 2.5 dx over 2 mm next to
-    # each periodic edge (one wave across the boundary) and 1 mm mid-way
-    # between the crown and the edge on the right
-    # and a wave from the left wall's foot to the left periodic edge
-    for lo, hi in ((0.0, 2e-3), (app.width - 2e-3, app.width),
-                   (xc + 5e-3, xc + 6e-3), (0.0, xc - 3e-3)):
+    # wave crests, two rows lifted by 1.5 and 2.5 dx: from the left wall's
+    # foot to the left periodic edge, over 2 mm at the right edge (one wave
+    # across the boundary), and over 1 mm between the right wall and edge
+    for lo, hi in ((0.0, xc - 3e-3), (app.width - 2e-3, app.width),
+                   (xc + 5e-3, xc + 6e-3)):
         wx = np.arange(lo + 0.5 * dx, hi, dx)
         for lift in (1.5, 2.5):
             x = np.r_[x, wx]
