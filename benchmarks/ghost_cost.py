@@ -1,4 +1,4 @@
-"""What making the ghosts costs: PySPH's domain update against the vectorised one, side by side.
+"""What making the ghosts costs: PySPH's domain update against this package's compiled one, side by side.
 
 Usage::
 
@@ -55,7 +55,7 @@ def main(argv=None):
     app = wet_state(size)
     manager = app.domain.manager
     ways = {'pysph': lambda: CPUDomainManager.update(manager),
-            'vectorised': manager.update}
+            'compiled': manager.update}
     best = {k: float('inf') for k in ways}
     for rep in range(o.repeat):
         for name in (list(ways) if rep % 2 == 0 else list(ways)[::-1]):
@@ -69,12 +69,12 @@ def main(argv=None):
                         - pa.num_real_particles] for pa in app.particles}
     res = dict(size=size, calls=o.calls, repeat=o.repeat,
                ms_per_update={k: 1e3 * v for k, v in best.items()},
-               ratio=best['pysph'] / best['vectorised'],
+               ratio=best['pysph'] / best['compiled'],
                real_and_ghost_particles=counts)
     print('real, ghost particles per array:', counts)
     for k, v in best.items():
         print('%-11s %.3f ms per update' % (k, 1e3 * v))
-    print('PySPH / vectorised: %.2f' % res['ratio'])
+    print('PySPH / compiled: %.2f' % res['ratio'])
     os.makedirs(o.results, exist_ok=True)
     fname = os.path.join(o.results, 'ghost_cost_%s.json' % size)
     with open(fname, 'w') as fp:

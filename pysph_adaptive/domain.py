@@ -23,9 +23,11 @@ the same particles in the same order, bit for bit
 PySPH's ghost *creation* makes one ``ParticleArray`` per boundary and
 array and appends it, a fixed cost of about 1.6 ms per update at the wet
 film's quick size whatever the ghost count.
-:meth:`FastGhostDomainManager.update` makes the same ghosts with one numpy
-index copy per property (about half the time of PySPH's, measured side by
-side in one process).
+:meth:`FastGhostDomainManager.update` makes the same ghosts in compiled
+code (``ghosts.pyx``): one pass per boundary to find them, one row copy
+per property (0.46 ms per update at that size, against 1.32 ms for the
+numpy version it replaced and about 1.7 ms for PySPH's;
+``benchmarks/ghost_cost.py``).
 """
 import numpy as np
 from pysph.base.nnps import DomainManager
@@ -137,72 +139,22 @@ class FastGhostDomainManager(CPUDomainManager):
         return x, y
 
     def _make_ghosts(self, pa):
-        cs = self.n_layers * self.cell_size
-        n = pa.get_number_of_particles()
+        """Box-wrap ``pa`` and append its ghosts, found and copied in
+        compiled code (``ghosts.pyx``) in PySPH's order."""
         x, y = self._box_wrap(pa)
-        # Ghosts in PySPH's order.  For every entry (real, then ghost) keep
-        # its coordinates, the real particle it copies and the sign of its
-        # v; a ghost's coordinate is moved from its source's with PySPH's
-        # floating-point operations.
-        segs = {'x': [x.copy()], 'y': [y.copy()], 'orig': [np.arange(n)],
-                'sign': [np.ones(n)]}
+        gh = _ghosts()
+        gx, gy, src, flip = gh.ghost_entries(
+            x, y, self.n_layers * self.cell_size,
+            bool(self.periodic_in_x), self.xmin, self.xmax, self.xtranslate,
+            bool(self.periodic_in_y), self.ymin, self.ymax, self.ytranslate,
+            bool(self.mirror_in_y))
+        gh.append_ghosts(pa, gx, gy, src, flip, GHOST)
 
-        def full(key):
-            if len(segs[key]) > 1:
-                segs[key] = [np.concatenate(segs[key])]
-            return segs[key][0]
 
-        def add(src, coord, move, mirrored=False):
-            new = {k: full(k)[src] for k in segs}
-            new[coord] = move(new[coord])
-            if mirrored:
-                new['sign'] = -new['sign']
-            for k, v in new.items():
-                segs[k].append(v)
-        if self.periodic_in_x:
-            xt = self.xtranslate
-            add(np.flatnonzero(x - self.xmin <= cs), 'x', lambda a: a + xt)
-            add(np.flatnonzero(self.xmax - x <= cs), 'x', lambda a: a - xt)
-        if self.periodic_in_y:
-            yt = self.ytranslate
-            g = np.arange(n, len(full('orig')))  # corners, of the x ghosts
-            gy = full('y')[g]
-            low, high = g[gy - self.ymin <= cs], g[self.ymax - gy <= cs]
-            add(low, 'y', lambda a: a + yt)
-            add(high, 'y', lambda a: a - yt)
-            add(np.flatnonzero(self.ymax - y <= cs), 'y', lambda a: a - yt)
-            add(np.flatnonzero(y - self.ymin <= cs), 'y', lambda a: a + yt)
-        if self.mirror_in_y:
-            # Every particle so far, real or periodic ghost, near the top,
-            # then near the bottom (the order of PySPH's source; its
-            # compiled module orders the mirrored periodic ghosts
-            # differently, which changes no value, only the order of sums).
-            yl, yh = self.ymin, self.ymax
-            ya = full('y')
-            add(np.flatnonzero(yh - ya <= cs), 'y',
-                lambda a: a + 2 * (yh - a), mirrored=True)
-            add(np.flatnonzero(ya - yl <= cs), 'y',
-                lambda a: a + -2 * (a - yl), mirrored=True)
-        src = full('orig')[n:]
-        if len(src) == 0:
-            return
-        pa.extend(len(src))
-        for name in pa.properties:
-            arr = pa.get_carray(name).get_npy_array()
-            stride = pa.stride.get(name, 1)
-            if stride == 1:
-                arr[n:] = arr[src]
-            else:
-                a2 = arr.reshape(-1, stride)
-                a2[n:] = a2[src]
-        for k in ('x', 'y'):
-            pa.get_carray(k).get_npy_array()[n:] = full(k)[n:]
-        flip = np.flatnonzero(full('sign')[n:] < 0) + n
-        if len(flip):
-            v = pa.get_carray('v').get_npy_array()
-            v[flip] = v[flip] * -1.0
-        pa.get_carray('tag').get_npy_array()[n:] = GHOST
-        pa.set_num_real_particles(n)
+def _ghosts():
+    """The compiled ghost module (``ghosts.pyx``)."""
+    from .compiled import load_pyx
+    return load_pyx('ghosts.pyx', extra_compile_args=['-ffp-contract=off'])
 
 
 def domain_manager(**kw):

@@ -119,43 +119,40 @@ cdef inline long _scan_2d(double x, double y, double z, double hi,
 
 @cython.boundscheck(False)
 @cython.wraparound(False)
-@cython.cdivision(True)
 cdef inline void _line_max(double* src, double* dst, long base, long stride,
-                           int nd, int R, double* pre,
+                           int nd, int R, double* pad, double* pre,
                            double* suf) noexcept nogil:
     """``dst[i] = max(src[i - R .. i + R])`` (clipped to 0 .. nd - 1) along
     one line of ``nd`` values from ``base`` with ``stride``, in O(nd)
-    whatever R (van Herk / Gil-Werman): split the line into blocks of
-    k = 2R + 1; ``pre`` is the running maximum from each block's start,
-    ``suf`` the one to each block's end (or the line's); a window spans at
-    most two blocks.  Values are >= 0 (h, or 0 for an empty cell)."""
-    cdef int i, lo, hi, k = 2 * R + 1
+    whatever R (van Herk / Gil-Werman).  The line is copied into ``pad``
+    with R zeros at either end (values are >= 0: h, or 0 for an empty
+    cell), so that every window is k = 2R + 1 long; ``pad`` is split into
+    blocks of k, ``pre`` is the running maximum from each block's start,
+    ``suf`` the one to each block's end.  A window [a, a + 2R] either is
+    one whole block or spans two, and in both cases its maximum is
+    ``max(suf[a], pre[a + 2R])``.  No integer division: with a k known
+    only at run time, the divisions of a per-index test cost more than
+    the rest of the neighbour-search update."""
+    cdef int i, b, e, k = 2 * R + 1, L = nd + 2 * R
     cdef double v
+    for i in range(R):
+        pad[i] = 0.0
+        pad[R + nd + i] = 0.0
     for i in range(nd):
-        v = src[base + i * stride]
-        if i % k == 0 or v > pre[i - 1]:
-            pre[i] = v
-        else:
-            pre[i] = pre[i - 1]
-    for i in range(nd - 1, -1, -1):
-        v = src[base + i * stride]
-        if i == nd - 1 or (i + 1) % k == 0 or v > suf[i + 1]:
-            suf[i] = v
-        else:
-            suf[i] = suf[i + 1]
+        pad[R + i] = src[base + i * stride]
+    b = 0
+    while b < L:
+        e = b + k if b + k < L else L
+        pre[b] = pad[b]
+        for i in range(b + 1, e):
+            pre[i] = pad[i] if pad[i] > pre[i - 1] else pre[i - 1]
+        suf[e - 1] = pad[e - 1]
+        for i in range(e - 2, b - 1, -1):
+            suf[i] = pad[i] if pad[i] > suf[i + 1] else suf[i + 1]
+        b = e
     for i in range(nd):
-        lo = i - R if i - R > 0 else 0
-        hi = i + R if i + R < nd - 1 else nd - 1
-        if lo // k != hi // k:
-            v = suf[lo] if suf[lo] > pre[hi] else pre[hi]
-        elif lo % k == 0:
-            # One block from its start (a full block, or clipped at the
-            # line's end or at both ends).
-            v = pre[hi]
-        else:
-            # One block to the line's end (clipped there).
-            v = suf[lo]
-        dst[base + i * stride] = v
+        v = suf[i]
+        dst[base + i * stride] = v if v > pre[i + 2 * R] else pre[i + 2 * R]
 
 
 cdef class FineCellNNPS(LinkedListNNPS):
@@ -318,8 +315,9 @@ cdef class FineCellNNPS(LinkedListNNPS):
             if ncd[d] > longest:
                 longest = ncd[d]
         cdef DoubleArray tmp_arr = DoubleArray(n)
-        cdef DoubleArray pre_arr = DoubleArray(longest)
-        cdef DoubleArray suf_arr = DoubleArray(longest)
+        cdef DoubleArray pad_arr = DoubleArray(longest + 2 * R)
+        cdef DoubleArray pre_arr = DoubleArray(longest + 2 * R)
+        cdef DoubleArray suf_arr = DoubleArray(longest + 2 * R)
         cdef double* tmp = tmp_arr.data
         cdef long c, stride, outer, inner
         for c in range(n):
@@ -334,7 +332,8 @@ cdef class FineCellNNPS(LinkedListNNPS):
             for outer in range(n // (stride * nd)):
                 for inner in range(stride):
                     _line_max(tmp, win, outer * stride * nd + inner, stride,
-                              nd, R, pre_arr.data, suf_arr.data)
+                              nd, R, pad_arr.data, pre_arr.data,
+                              suf_arr.data)
 
     cpdef set_context(self, int src_index, int dst_index):
         LinkedListNNPS.set_context(self, src_index, dst_index)

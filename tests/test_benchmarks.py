@@ -209,7 +209,7 @@ def test_ghost_cost_tiny(tmp_path):
     import ghost_cost
     res = ghost_cost.main(['--calls', '2', '--repeat', '1', '--results',
                            str(tmp_path)])
-    assert set(res['ms_per_update']) == {'pysph', 'vectorised'}
+    assert set(res['ms_per_update']) == {'pysph', 'compiled'}
     assert res['real_and_ghost_particles']['gas'][1] > 0
     assert (tmp_path / 'ghost_cost_quick.json').exists()
 

@@ -104,14 +104,17 @@ def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path,
             assert np.array_equal(a.get(prop), b.get(prop)), (ph, prop)
 
 
-@pytest.mark.parametrize('seed', [1, 2])
-def test_window_maximum_is_the_brute_force_one(seed):
+@pytest.mark.parametrize('seed,squash', [(1, 1.0), (2, 1.0), (3, 0.08)])
+def test_window_maximum_is_the_brute_force_one(seed, squash):
     """The largest h within R cells of each cell (the bound on a query's
     reach) equals a brute-force maximum filter of the cells' largest h,
     for every array (R = 1 and 4: lines of several blocks of 2R + 1 cells,
-    clipped at both ends)."""
+    clipped at both ends; with ``squash`` < 1 the box is a strip whose
+    columns are shorter than one window)."""
     from scipy.ndimage import maximum_filter
     arrays = _arrays(seed)
+    for pa in arrays:
+        pa.y[:] *= squash
     fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0)
     ncx, ncy = fine.ncells_per_dim.get(0), fine.ncells_per_dim.get(1)
     reaches = []
@@ -124,3 +127,5 @@ def test_window_maximum_is_the_brute_force_one(seed):
         assert hm.max() > 0
         assert np.array_equal(got, want), i
     assert min(reaches) == 1 and max(reaches) >= 4
+    if squash < 1:
+        assert ncy < 2 * max(reaches) + 1
