@@ -68,13 +68,16 @@ from pysph.solver.tools import Tool  # noqa: E402
 
 
 class ParticleStepCounter(Tool):
-    """Sums the fluid particle count over steps and times the stepping
-    loop (first pre-step to last post-step): set-up and compilation are
-    not timed."""
+    """Sums the fluid particle count over steps (``particle_steps``), and
+    the count of every real particle, walls and bodies included
+    (``all_particle_steps``), and times the stepping loop (first pre-step
+    to last post-step): set-up and compilation are not timed."""
 
-    def __init__(self, arrays):
+    def __init__(self, arrays, every_array=None):
         self.arrays = arrays
+        self.every_array = arrays if every_array is None else every_array
         self.particle_steps = 0
+        self.all_particle_steps = 0
         self.wall0 = self.cpu0 = None
         self.wall = self.cpu = 0.0
 
@@ -86,6 +89,8 @@ class ParticleStepCounter(Tool):
     def post_step(self, solver):
         for pa in self.arrays:
             self.particle_steps += pa.get_number_of_particles(real=True)
+        for pa in self.every_array:
+            self.all_particle_steps += pa.get_number_of_particles(real=True)
         self.wall = time.perf_counter() - self.wall0
         self.cpu = time.process_time() - self.cpu0
 
@@ -98,7 +103,8 @@ def add_step_counter(app, phases=('liquid', 'gas')):
 
     def create_tools():
         counter.append(ParticleStepCounter([pa for pa in app.particles
-                                            if pa.name in phases]))
+                                            if pa.name in phases],
+                                           list(app.particles)))
         return list(orig()) + counter
     app.create_tools = create_tools
     return counter
@@ -177,7 +183,8 @@ def run_one(scene, label, args, out, openmp, pfreq):
     def create_tools():
         tools = orig()
         c = ParticleStepCounter([pa for pa in app.particles
-                                 if pa.name in ('liquid', 'gas')])
+                                 if pa.name in ('liquid', 'gas')],
+                                list(app.particles))
         counter['tool'] = c
         for t in tools:         # R_N(t) every RN_EVERY steps (Fig. 11)
             if hasattr(t, 'record_every'):
@@ -203,6 +210,7 @@ def run_one(scene, label, args, out, openmp, pfreq):
                wall_time=wall,
                cpu_time=cpu, steps=int(app.solver.count),
                particle_steps=int(counter['tool'].particle_steps),
+               all_particle_steps=int(counter['tool'].all_particle_steps),
                t_reached=float(app.solver.t))
     # The scene's own measured quantities (crown height and width for the
     # wet film) at every output.
@@ -246,8 +254,10 @@ def extrapolate(rec, tf):
         note='wall time, CPU time, steps and particle-steps scaled by '
         'tf / t_reached from the first %d steps; particle counts after '
         'those steps are assumed to hold' % rec['steps'])
-    for k in ('wall_time', 'cpu_time', 'steps', 'particle_steps'):
-        rec[k] = rec[k] * scale
+    for k in ('wall_time', 'cpu_time', 'steps', 'particle_steps',
+              'all_particle_steps'):
+        if k in rec:
+            rec[k] = rec[k] * scale
 
 
 def front_position(arrays):
@@ -472,6 +482,14 @@ def main(argv=None):
         ideal = ref['particle_steps'] / max(r['particle_steps'], 1)
         r['ideal_speedup'] = ideal
         r['efficiency'] = r['speedup_vs_reference'] / ideal
+        # The same with every real particle counted: the walls (and
+        # bodies) are not coarsened, so they cost the adaptive runs a
+        # larger share of their time; this ideal is what perfect scaling
+        # with the particles actually computed would give.
+        ideal_all = ref['all_particle_steps'] / max(
+            r['all_particle_steps'], 1)
+        r['ideal_speedup_all_particles'] = ideal_all
+        r['efficiency_all_particles'] = r['speedup_vs_reference'] / ideal_all
     result = dict(scene=opts.scene, size=opts.size, openmp=opts.openmp,
                   tf=scene['tf'], spacing=scene['spacing'], reference=refl,
                   domain_mm=scene['domain_mm'],
@@ -485,17 +503,18 @@ def main(argv=None):
         json.dump(result, fp, indent=1)
     print('accuracy_cost: wrote', fname)
     names = sorted(k + '_rel_final' for k in ref['measures'][0] if k != 't')
-    print('%-18s %9s %7s %12s %8s %9s %8s %10s %10s' % (
+    print('%-18s %9s %7s %12s %8s %9s %8s %10s %10s %10s' % (
         'run', 'wall(s)', 'steps', 'part-steps', 'speedup', 'ideal',
-        'effic.', 'iface(mm)', 'roughness') + ''.join(' %14s' % n
-                                                    for n in names))
+        'effic.', 'eff.(all)', 'iface(mm)', 'roughness') + ''.join(
+            ' %14s' % n for n in names))
     for r in results:
-        print('%-18s %9.1f %7d %12.4g %8.2f %9.2f %8.2f %10.4f %10.4f' % (
-            r['label'], r['wall_time'], r['steps'], r['particle_steps'],
-            r['speedup_vs_reference'], r['ideal_speedup'], r['efficiency'],
-            r['error']['interface'] * 1e3,
-            r['error'].get('roughness', np.nan)) + ''.join(
-                ' %14.3g' % r['error'].get(n, np.nan) for n in names))
+        print('%-18s %9.1f %7d %12.4g %8.2f %9.2f %8.2f %10.2f %10.4f %10.4f'
+              % (r['label'], r['wall_time'], r['steps'], r['particle_steps'],
+                 r['speedup_vs_reference'], r['ideal_speedup'],
+                 r['efficiency'], r['efficiency_all_particles'],
+                 r['error']['interface'] * 1e3,
+                 r['error'].get('roughness', np.nan)) + ''.join(
+                     ' %14.3g' % r['error'].get(n, np.nan) for n in names))
     if opts.plot_dir and not opts.max_steps:
         os.makedirs(opts.plot_dir, exist_ok=True)
         png = os.path.join(opts.plot_dir, 'accuracy_cost_%s_%s.png'

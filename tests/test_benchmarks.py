@@ -34,6 +34,11 @@ def test_accuracy_cost_tiny(tmp_path):
     ad = runs['adaptive Cr=1.2']
     assert ad['particle_steps'] < runs['uniform L3']['particle_steps']
     assert 0 < ad['RN_gas']['mean'] < 1
+    # Counted with the tank's walls, which are not coarsened, the ideal
+    # speed-up is smaller, so the efficiency larger.
+    assert ad['all_particle_steps'] > ad['particle_steps']
+    assert 1 < ad['ideal_speedup_all_particles'] < ad['ideal_speedup']
+    assert ad['efficiency_all_particles'] > ad['efficiency']
     # The tool's time, part by part, within its total.
     parts = ad['adaptivity_times']
     assert set(parts) == set(TOOL_PARTS) and parts['check'] > 0
