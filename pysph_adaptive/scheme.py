@@ -474,5 +474,26 @@ class YangKongScheme(Scheme):
             tools.append(ShepardReinitialisation(
                 app.particles, list(self.effects.phases), self.dim,
                 every=self.effects.shepard_every,
-                domain=getattr(app, 'domain', None)))
+                domain=getattr(app, 'domain', None),
+                nnps_factory=_shepard_nnps_factory(app)))
         return tools
+
+
+def _shepard_nnps_factory(app):
+    """The Shepard evaluator's neighbour search: the run's fine-cell
+    search (``--nnps ll --nnps-cells fine``, the default) or PySPH's
+    linked list (``--nnps-cells coarsest``), sorting neighbours by gid
+    when the run does (``--sort-gids``, so that a run is bitwise the same
+    with either search); ``None`` (PySPH's default) for other
+    ``--nnps``."""
+    import functools
+    o = getattr(app, 'options', None)
+    if o is None or getattr(o, 'nnps', 'll') != 'll':
+        return None
+    if getattr(o, 'nnps_cells', 'fine') == 'fine':
+        from .nnps import fine_cell_nnps_class
+        cls = fine_cell_nnps_class()
+    else:
+        from pysph.base.linked_list_nnps import LinkedListNNPS as cls
+    return functools.partial(cls, sort_gids=bool(getattr(o, 'sort_gids',
+                                                         False)))

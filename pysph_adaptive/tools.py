@@ -11,9 +11,18 @@ class ShepardReinitialisation(Tool):
     stays consistent.  With a ``domain`` (the application's
     ``DomainManager``) the ghosts (periodic/mirror) are made first and are
     sources, as after a domain update in the step.
+
+    ``nnps_factory`` is the evaluator's neighbour search class (PySPH's
+    ``LinkedListNNPS`` if ``None``).  The scenes give it the run's
+    fine-cell search (``--nnps-cells fine``): with PySPH's cells, sized by
+    the coarsest particle, a fine particle scans 16 times as many
+    candidates at a 4:1 spacing ratio, and one call on the quick adaptive
+    wet film took 11.4 ms serial against 6.8 ms with the fine cells (the
+    same neighbours; ``docs/benchmarks.md``).
     """
 
-    def __init__(self, particles, phases, dim, every=20, domain=None):
+    def __init__(self, particles, phases, dim, every=20, domain=None,
+                 nnps_factory=None):
         if int(every) != every or every < 1:
             raise ValueError("every (Shepard interval) must be an integer "
                              ">= 1, got %r" % (every,))
@@ -21,6 +30,7 @@ class ShepardReinitialisation(Tool):
         self.arrays = [pa for pa in particles if pa.name in phases]
         self.dim = dim
         self.domain = domain
+        self.nnps_factory = nnps_factory
         self._eval = None
         self.calls = 0
         # Compile now (set-up time), not inside the first time step.
@@ -36,9 +46,12 @@ class ShepardReinitialisation(Tool):
                                                    sources=[pa.name])],
                          real=True, name='shepard_' + pa.name)
                    for pa in self.arrays]
+            kw = {}
+            if self.nnps_factory is not None:
+                kw['nnps_factory'] = self.nnps_factory
             self._eval = SPHEvaluator(arrays=self.arrays, equations=eqs,
                                       dim=self.dim,
-                                      kernel=shepard_kernel(self.dim))
+                                      kernel=shepard_kernel(self.dim), **kw)
         return self._eval
 
     def apply(self):

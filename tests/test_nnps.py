@@ -129,3 +129,35 @@ def test_window_maximum_is_the_brute_force_one(seed, squash):
     assert min(reaches) == 1 and max(reaches) >= 4
     if squash < 1:
         assert ncy < 2 * max(reaches) + 1
+
+
+def test_shepard_filter_with_fine_cells_is_pysph_s():
+    """The Shepard filter's evaluator with the fine-cell search gives the
+    densities of PySPH's linked list (to round-off: the same neighbours,
+    in another order), on a gas with a 4:1 spacing jump and disordered
+    positions and densities, which the filter changes."""
+    from pysph_adaptive.scene import default_gas
+    from pysph_adaptive.scheme import make_fluid
+    from pysph_adaptive.tools import ShepardReinitialisation
+    fine_cls = fine_cell_nnps_class()
+    rho = {}
+    for name, factory in (('ll', None), ('fine', fine_cls)):
+        rng = np.random.default_rng(7)
+        fx, fy = np.mgrid[0.005:0.5:0.01, 0.005:0.5:0.01]
+        cx, cy = np.mgrid[0.52:1.0:0.04, 0.02:0.5:0.04]
+        x = np.concatenate([fx.ravel(), cx.ravel()])
+        y = np.concatenate([fy.ravel(), cy.ravel()])
+        dx = np.concatenate([np.full(fx.size, 0.01), np.full(cx.size, 0.04)])
+        x += 0.2 * dx * rng.uniform(-1, 1, len(x))
+        y += 0.2 * dx * rng.uniform(-1, 1, len(x))
+        pa = make_fluid('gas', x, y, dx, default_gas(100.0))
+        pa.rho[:] *= 1 + 0.05 * rng.uniform(-1, 1, len(x))
+        tool = ShepardReinitialisation([pa], ['gas'], 2, every=1,
+                                       nnps_factory=factory)
+        want_cls = fine_cls if factory else LinkedListNNPS
+        assert type(tool._evaluator().nnps) is want_cls
+        rho0 = pa.rho.copy()
+        tool.apply()
+        assert np.abs(pa.rho / rho0 - 1).max() > 1e-3
+        rho[name] = pa.rho.copy()
+    assert np.allclose(rho['fine'], rho['ll'], rtol=1e-13, atol=0)
