@@ -545,6 +545,21 @@ class TwoPhaseApplication(Application):
         from .monitors import StabilityMonitor
         return self._tool(StabilityMonitor)
 
+    def linked_list_class(self):
+        """The linked-list search class this run uses: the fine-cell one
+        (``--nnps-cells fine``, the default) or PySPH's
+        ``LinkedListNNPS`` (``--nnps-cells coarsest``); ``None`` for
+        another ``--nnps``.  The run's search (:meth:`create_nnps`) and the
+        Shepard filter's evaluator both take it."""
+        o = self.options
+        if o.nnps != 'll':
+            return None
+        if o.nnps_cells == 'fine':
+            from .nnps import fine_cell_nnps_class
+            return fine_cell_nnps_class()
+        from pysph.base.linked_list_nnps import LinkedListNNPS
+        return LinkedListNNPS
+
     def create_nnps(self):
         """The fine-cell linked-list search (``--nnps-cells fine``, for the
         default ``--nnps ll``); ``None`` lets PySPH build the search the
@@ -552,8 +567,7 @@ class TwoPhaseApplication(Application):
         o = self.options
         if o.nnps != 'll' or o.nnps_cells != 'fine':
             return None
-        from .nnps import fine_cell_nnps_class
-        return fine_cell_nnps_class()(
+        return self.linked_list_class()(
             dim=self.solver.dim, particles=self.particles,
             radius_scale=self.solver.kernel.radius_scale,
             domain=self.domain, fixed_h=self.solver.fixed_h or o.fixed_h,

@@ -12,13 +12,13 @@ lists, then one gather per property; 42 properties per fluid array): a
 fifth of an adaptive run's step there, whatever the ghost count.
 
 :func:`ghost_entries` finds the ghosts in one compiled pass per boundary,
-in the order of the numpy version (which is PySPH's, see
-``domain.py``), with the same floating-point operations on the
-coordinates; :func:`append_ghosts` appends them to the particle array,
-copying every property of each ghost's real particle row by row.  The
-module is compiled with ``-ffp-contract=off`` so that ``a + 2 (y_max - a)``
-is not fused into one multiply-add: the ghosts' coordinates are those of
-the numpy version bit for bit (``tests/test_domain.py``).
+in PySPH's order (that of its Python source; see ``domain.py``), with
+PySPH's floating-point operations on the coordinates;
+:func:`append_ghosts` appends them to the particle array, copying every
+property of each ghost's real particle row by row.  The module is
+compiled with ``-ffp-contract=off`` so that ``a + 2 (y_max - a)`` is not
+fused into one multiply-add: the ghosts are PySPH's bit for bit
+(``tests/test_domain.py``).
 """
 import numpy as np
 

@@ -480,20 +480,12 @@ class YangKongScheme(Scheme):
 
 
 def _shepard_nnps_factory(app):
-    """The Shepard evaluator's neighbour search: the run's fine-cell
-    search (``--nnps ll --nnps-cells fine``, the default) or PySPH's
-    linked list (``--nnps-cells coarsest``), sorting neighbours by gid
-    when the run does (``--sort-gids``, so that a run is bitwise the same
-    with either search); ``None`` (PySPH's default) for other
-    ``--nnps``."""
+    """The Shepard evaluator's neighbour search: the run's linked-list
+    class (``app.linked_list_class()``), sorting neighbours by gid when
+    the run does (``--sort-gids``, so that a run is bitwise the same with
+    either search); ``None`` (PySPH's default) for another ``--nnps``."""
     import functools
-    o = getattr(app, 'options', None)
-    if o is None or getattr(o, 'nnps', 'll') != 'll':
+    cls = app.linked_list_class()
+    if cls is None:
         return None
-    if getattr(o, 'nnps_cells', 'fine') == 'fine':
-        from .nnps import fine_cell_nnps_class
-        cls = fine_cell_nnps_class()
-    else:
-        from pysph.base.linked_list_nnps import LinkedListNNPS as cls
-    return functools.partial(cls, sort_gids=bool(getattr(o, 'sort_gids',
-                                                         False)))
+    return functools.partial(cls, sort_gids=bool(app.options.sort_gids))
