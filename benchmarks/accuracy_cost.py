@@ -67,19 +67,78 @@ sys.path.insert(0, os.path.join(ROOT, 'examples'))
 from pysph.solver.tools import Tool  # noqa: E402
 
 
+class Turns(object):
+    """Round-robin turns for runs made in processes of their own, one run
+    stepping at a time (``--interleave``).
+
+    A run waits for its turn (:meth:`wait`), steps, and passes the turn to
+    the next unfinished run (:meth:`pass_on`); a finished run leaves the
+    ring (:meth:`leave`).  As all runs take their steps in the same
+    minutes, a slow spell of a shared machine falls on all of them alike,
+    where runs made one after another each meet a different spell.
+
+    Processes, not threads: libgomp counts the OpenMP threads of every
+    team in a process, and with more of them than cores it stops its
+    workers spinning between parallel regions, which costs every region a
+    wake-up (measured: runs in turns in threads of one process took about
+    twice as long per step).
+    """
+
+    def __init__(self, n, ctx):
+        self.cond = ctx.Condition()
+        self.alive = ctx.Array('b', [1] * n, lock=False)
+        self.turn = ctx.Value('i', 0, lock=False)
+
+    def wait(self, k):
+        with self.cond:
+            while self.turn.value != k:
+                self.cond.wait()
+
+    def _next(self, k):
+        n = len(self.alive)
+        for i in range(1, n + 1):
+            j = (k + i) % n
+            if self.alive[j]:
+                return j
+        return k
+
+    def pass_on(self, k):
+        with self.cond:
+            self.turn.value = self._next(k)
+            self.cond.notify_all()
+
+    def leave(self, k):
+        with self.cond:
+            self.alive[k] = 0
+            if self.turn.value == k:
+                self.turn.value = self._next(k)
+            self.cond.notify_all()
+
+
 class ParticleStepCounter(Tool):
     """Sums the fluid particle count over steps (``particle_steps``), and
     the count of every real particle, walls and bodies included
     (``all_particle_steps``), and times the stepping loop (first pre-step
-    to last post-step): set-up and compilation are not timed."""
+    to last post-step): set-up and compilation are not timed.
 
-    def __init__(self, arrays, every_array=None):
+    With ``turns`` (a :class:`Turns` and this run's index in it) the run
+    passes the turn on after every ``steps_per_turn`` steps, and only the
+    time it steps in its turns is counted.
+    """
+
+    def __init__(self, arrays, every_array=None, turns=None,
+                 steps_per_turn=100):
         self.arrays = arrays
         self.every_array = arrays if every_array is None else every_array
         self.particle_steps = 0
         self.all_particle_steps = 0
         self.wall0 = self.cpu0 = None
         self.wall = self.cpu = 0.0
+        self._wall_done = self._cpu_done = 0.0   # earlier turns
+        self.turns = turns
+        self.steps_per_turn = steps_per_turn
+        self._in_turn = 0
+        self.n_turns = 1
 
     def pre_step(self, solver):
         if self.wall0 is None:
@@ -91,8 +150,20 @@ class ParticleStepCounter(Tool):
             self.particle_steps += pa.get_number_of_particles(real=True)
         for pa in self.every_array:
             self.all_particle_steps += pa.get_number_of_particles(real=True)
-        self.wall = time.perf_counter() - self.wall0
-        self.cpu = time.process_time() - self.cpu0
+        self.wall = self._wall_done + time.perf_counter() - self.wall0
+        self.cpu = self._cpu_done + time.process_time() - self.cpu0
+        if self.turns is None:
+            return
+        self._in_turn += 1
+        if self._in_turn >= self.steps_per_turn:
+            turns, k = self.turns
+            self._wall_done, self._cpu_done = self.wall, self.cpu
+            turns.pass_on(k)
+            turns.wait(k)
+            self.n_turns += 1
+            self._in_turn = 0
+            self.wall0 = time.perf_counter()
+            self.cpu0 = time.process_time()
 
 
 def add_step_counter(app, phases=('liquid', 'gas')):
@@ -174,7 +245,24 @@ SCENES = {'column': column_scene, 'wet': wet_scene}
 
 
 # -- one run ---------------------------------------------------------------------
-def run_one(scene, label, args, out, openmp, pfreq):
+def run_one(scene, label, args, out, openmp, pfreq, turns=None,
+            steps_per_turn=100):
+    """One run; returns its record and its output snapshots.  With
+    ``turns`` (a :class:`Turns` and this run's index) it waits for its
+    turn before its set-up, steps in turns of ``steps_per_turn`` steps,
+    and reads its output before it leaves the ring, so that nothing of it
+    runs beside another run's steps."""
+    if turns is None:
+        return _run_one(scene, label, args, out, openmp, pfreq, None, 0)
+    turns[0].wait(turns[1])
+    try:
+        return _run_one(scene, label, args, out, openmp, pfreq, turns,
+                        steps_per_turn)
+    finally:
+        turns[0].leave(turns[1])
+
+
+def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn):
     from pysph.solver.utils import get_files, load
     app = scene['cls'](fname='run')
     counter = {}
@@ -184,7 +272,8 @@ def run_one(scene, label, args, out, openmp, pfreq):
         tools = orig()
         c = ParticleStepCounter([pa for pa in app.particles
                                  if pa.name in ('liquid', 'gas')],
-                                list(app.particles))
+                                list(app.particles), turns=turns,
+                                steps_per_turn=steps_per_turn)
         counter['tool'] = c
         for t in tools:         # R_N(t) every RN_EVERY steps (Fig. 11)
             if hasattr(t, 'record_every'):
@@ -211,7 +300,8 @@ def run_one(scene, label, args, out, openmp, pfreq):
                cpu_time=cpu, steps=int(app.solver.count),
                particle_steps=int(counter['tool'].particle_steps),
                all_particle_steps=int(counter['tool'].all_particle_steps),
-               t_reached=float(app.solver.t))
+               t_reached=float(app.solver.t),
+               turns=int(counter['tool'].n_turns))
     # The scene's own measured quantities (crown height and width for the
     # wet film) at every output.
     rec['measures'] = []
@@ -368,6 +458,75 @@ def plot(result, fname):
     plt.close(fig)
 
 
+def make_scene(name, size, tf=None):
+    """The scene ``name`` at ``size``, with the end time ``tf`` if given."""
+    scene = SCENES[name](size)
+    if tf is not None:
+        k = scene['base'].index('--tf')
+        scene['base'][k + 1] = scene['tf'] = tf
+    return scene
+
+
+def _turn_worker(scene_key, k, job, openmp, pfreq, steps, turns, queue):
+    """One run of an interleaved pass, in a process of its own."""
+    label, args, out = job
+    try:
+        rec, _ = run_one(make_scene(*scene_key), label, args, out, openmp,
+                         pfreq, (turns, k), steps)
+        queue.put((label, rec, None))
+    except BaseException:       # reported by the parent
+        import traceback
+        turns.leave(k)
+        queue.put((label, None, traceback.format_exc()))
+
+
+def run_pass(scene_key, jobs, opts, rep):
+    """Make the runs ``jobs`` (label, arguments, output directory): one
+    after another in this process, or with ``opts.interleave`` > 0 each in
+    a process of its own, in turns of that many steps (:class:`Turns`).
+    Returns {label: (record, snapshots)}."""
+    from pysph.solver.utils import get_files, load
+    pfreq = 10 ** 9
+    done = {}
+    scene = make_scene(*scene_key)
+    if opts.interleave <= 0 or len(jobs) == 1:
+        for label, args, out in jobs:
+            print('accuracy_cost: running %s (pass %d of %d) ...'
+                  % (label, rep + 1, opts.repeat), flush=True)
+            done[label] = run_one(scene, label, args, out, opts.openmp,
+                                  pfreq)
+        return done
+    import multiprocessing as mp
+    print('accuracy_cost: pass %d of %d: %s, in turns of %d steps ...'
+          % (rep + 1, opts.repeat, ', '.join(j[0] for j in jobs),
+             opts.interleave), flush=True)
+    ctx = mp.get_context('spawn')     # no OpenMP state inherited
+    turns = Turns(len(jobs), ctx)
+    queue = ctx.Queue()
+    procs = [ctx.Process(target=_turn_worker, name=job[0], args=(
+        scene_key, k, job, opts.openmp, pfreq, opts.interleave, turns,
+        queue)) for k, job in enumerate(jobs)]
+    for pr in procs:
+        pr.start()
+    failed, recs = [], {}
+    for _ in jobs:
+        label, rec, err = queue.get()
+        if err is not None:
+            failed.append('%s:\n%s' % (label, err))
+        else:
+            recs[label] = rec
+            print('accuracy_cost: %s finished' % label, flush=True)
+    for pr in procs:
+        pr.join()
+    if failed:
+        raise RuntimeError('interleaved run failed: ' + failed[0])
+    # Read the output once every run has finished: nothing beside a run's
+    # steps.
+    for label, _, out in jobs:
+        done[label] = (recs[label], [load(f) for f in get_files(out, 'run')])
+    return done
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     p.add_argument('--scene', choices=sorted(SCENES), default='wet')
@@ -399,6 +558,11 @@ def main(argv=None):
                    help='passes over all runs (default 1, so that the quick '
                    'wet film takes under 30 min; later passes alternate the '
                    'order); the wall time of a run is its fastest pass')
+    p.add_argument('--interleave', type=int, default=100, metavar='STEPS',
+                   help='make the runs of a pass in turns of STEPS steps '
+                   'each, one run stepping at a time, so that a slow spell '
+                   'of the machine falls on all of them alike (default '
+                   '100; 0: one run after another)')
     p.add_argument('--keep-output', action='store_true',
                    help='keep the runs\' PySPH output (default: deleted)')
     p.add_argument('--outputs', type=int, default=4,
@@ -407,12 +571,15 @@ def main(argv=None):
     p.add_argument('--plot-dir', default=os.path.join(ROOT, 'docs'))
     opts = p.parse_args(argv)
     opts.size = opts.size or 'quick'
-    scene = SCENES[opts.scene](opts.size)
-    if opts.tf is not None:
-        if not opts.tf > 0:
-            p.error('--tf must be > 0, got %g' % opts.tf)
-        k = scene['base'].index('--tf')
-        scene['base'][k + 1] = scene['tf'] = opts.tf
+    if opts.interleave < 0:
+        p.error('--interleave must be >= 0 steps (0: one run after '
+                'another), got %d' % opts.interleave)
+    if opts.repeat < 1:
+        p.error('--repeat must be >= 1, got %d' % opts.repeat)
+    if opts.tf is not None and not opts.tf > 0:
+        p.error('--tf must be > 0, got %g' % opts.tf)
+    scene_key = (opts.scene, opts.size, opts.tf)
+    scene = make_scene(*scene_key)
     work = tempfile.mkdtemp(prefix='accuracy_cost_')
     runs = list(scene['runs'])
     if opts.h_compare:
@@ -434,20 +601,20 @@ def main(argv=None):
     for rep in range(opts.repeat):
         # Later passes run in reverse order, so that a slow spell of the
         # shared machine does not always fall on the same runs.
+        jobs = []
         for label, args in (order if rep % 2 == 0 else order[::-1]):
             out = os.path.join(work, '%s_%d' % (
                 label.replace(' ', '_').replace('=', ''), rep))
-            print('accuracy_cost: running %s (pass %d of %d) ...'
-                  % (label, rep + 1, opts.repeat), flush=True)
-            pfreq = 10 ** 9
             if opts.max_steps:
                 extra = ['--max-steps', opts.max_steps]
             else:    # output at common times
                 extra = ['--output-at-times', ','.join(
                     '%.10g' % (scene['tf'] * (k + 1) / opts.outputs)
                     for k in range(opts.outputs))]
-            rec, s = run_one(scene, label, args + extra, out, opts.openmp,
-                             pfreq)
+            jobs.append((label, args + extra, out))
+        done = run_pass(scene_key, jobs, opts, rep)
+        for label, _, _ in jobs:
+            rec, s = done[label]
             if opts.max_steps:
                 extrapolate(rec, scene['tf'])
             print('accuracy_cost: %s: %.1f s wall, %d steps, %.3g '

@@ -79,6 +79,32 @@ def test_accuracy_cost_wet_tiny(tmp_path):
     assert (tmp_path / 'accuracy_cost_wet_tiny.json').exists()
 
 
+def test_accuracy_cost_interleaved_runs_are_the_sequential_ones(tmp_path):
+    """``--interleave``: the runs of a pass step in turns, in threads of one
+    process; each run is the same as when made alone (steps, particle
+    counts, splits and merges, and the measured crown at every output),
+    and only its own turns are timed."""
+    import accuracy_cost
+    res = {}
+    for k in (0, 3):
+        res[k] = accuracy_cost.main([
+            '--tiny', '--only', 'uniform L0,adaptive Cr=1.2', '--interleave',
+            str(k), '--results', str(tmp_path / str(k)), '--plot-dir', ''])
+    alone = {r['label']: r for r in res[0]['runs']}
+    turns = {r['label']: r for r in res[3]['runs']}
+    assert list(alone) == list(turns)
+    for label, a in alone.items():
+        b = turns[label]
+        assert a['turns'] == 1
+        # every 3 steps the turn passes on
+        assert b['turns'] == 1 + b['steps'] // 3 > 3
+        for key in ('steps', 'particle_steps', 'all_particle_steps',
+                    'splits', 'merges', 't_reached'):
+            assert a.get(key) == b.get(key), (label, key)
+        assert a['measures'] == b['measures']
+        assert 0 < b['wall_time'] and 0 < b['cpu_time']
+
+
 def test_accuracy_cost_h_compare_and_end_time(tmp_path):
     """``--h-compare`` adds the Eq. (8) adaptive run and the middle uniform
     level with Eq. (8) and constant h; ``--tf`` sets the end time, and the
