@@ -1,9 +1,13 @@
 """What accuracy costs in time: uniform and adaptive runs side by side.
 
-Runs, one after another in this process, three uniform levels (the finest
-is the reference) and adaptive runs with C_r = 1.05, 1.1, 1.2 (liquid and
+Runs, in one invocation, three uniform levels (the finest is the
+reference) and adaptive runs with C_r = 1.05, 1.1, 1.2 (liquid and
 interface at the finest level, gas coarsening to the coarsest) to the same
-end time, and records for each: wall and CPU time, steps, particle-steps
+end time.  By default (``--interleave 100``) each run has a process of its
+own and the runs step in turns of 100 steps, one at a time, so that a slow
+spell of a shared machine falls on all of them alike; only a run's own
+turns are timed.  ``--interleave 0`` makes them one after another in this
+process.  Records for each: wall and CPU time, steps, particle-steps
 (sum over steps of the particle count), time-averaged and min/max R_N per
 phase, splits and merges, and the error against the reference:
 
@@ -319,7 +323,10 @@ def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn):
         s = tool.series()
         rec.update(splits=int(tool.n_split), merges=int(tool.n_merge),
                    adaptivity_time=float(tool.tool_time),
-                   adaptivity_share=float(tool.share),
+                   # of this run's own stepping time (in turns, the
+                   # tool's own clock runs through the other runs' turns)
+                   adaptivity_share=float(tool.tool_time / wall
+                                          if wall > 0 else 0.0),
                    adaptivity_times={k: float(v) for k, v in
                                      tool.part_times.items()})
         for ph in ('liquid', 'gas'):
@@ -431,12 +438,15 @@ def plot(result, fname):
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(11, 4.2))
+    # one colour per run in both panels
+    colour = {r['label']: 'C%d' % (k % 10)
+              for k, r in enumerate(result['runs'])}
     for r in result['runs']:
         if r['label'] == result['reference']:
             continue
         mk = 'o' if r['label'].startswith('uniform') else 's'
         ax.loglog(r['wall_time'], r['error']['interface'] * 1e3, mk,
-                  label=r['label'])
+                  color=colour[r['label']], label=r['label'])
     ax.set_xlabel('wall time (s)')
     ax.set_ylabel('mean interface distance to %s (mm)' % result['reference'])
     ax.grid(alpha=0.3, which='both')
@@ -447,7 +457,7 @@ def plot(result, fname):
         s = r.get('RN_series')
         if s and 'RN_gas' in s:
             ax2.plot(np.array(s['t']), 100 * np.array(s['RN_gas']),
-                     label=r['label'] + ' gas')
+                     color=colour[r['label']], label=r['label'] + ' gas')
     ax2.set_xlabel('t (s)')
     ax2.set_ylabel('R_N (%%) vs %s' % result['reference'])
     ax2.set_ylim(bottom=0)

@@ -103,6 +103,11 @@ def test_accuracy_cost_interleaved_runs_are_the_sequential_ones(tmp_path):
             assert a.get(key) == b.get(key), (label, key)
         assert a['measures'] == b['measures']
         assert 0 < b['wall_time'] and 0 < b['cpu_time']
+    # The tool's share is of the run's own turns, not of the clock time
+    # through the other runs' turns.
+    ad = turns['adaptive Cr=1.2']
+    assert ad['adaptivity_share'] == pytest.approx(
+        ad['adaptivity_time'] / ad['wall_time'])
 
 
 def test_accuracy_cost_h_compare_and_end_time(tmp_path):
