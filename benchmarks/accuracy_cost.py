@@ -89,14 +89,18 @@ class Turns(object):
     """
 
     def __init__(self, n, ctx):
-        self.cond = ctx.Condition()
+        # One semaphore per run, not a condition or events: their notify
+        # waits for every sleeper to wake, so one run's process dying
+        # while it waits would stop all the others (seen); a release
+        # never waits.
+        self.lock = ctx.Lock()
         self.alive = ctx.Array('b', [1] * n, lock=False)
         self.turn = ctx.Value('i', 0, lock=False)
+        self.go = [ctx.Semaphore(0) for _ in range(n)]
+        self.go[0].release()
 
     def wait(self, k):
-        with self.cond:
-            while self.turn.value != k:
-                self.cond.wait()
+        self.go[k].acquire()
 
     def _next(self, k):
         n = len(self.alive)
@@ -106,17 +110,23 @@ class Turns(object):
                 return j
         return k
 
+    def _give(self, j):
+        self.turn.value = j
+        self.go[j].release()
+
     def pass_on(self, k):
-        with self.cond:
-            self.turn.value = self._next(k)
-            self.cond.notify_all()
+        with self.lock:
+            self._give(self._next(k))
 
     def leave(self, k):
-        with self.cond:
+        """Run ``k`` leaves the ring; if the turn is its (its process may
+        have died in it), the next run gets it."""
+        with self.lock:
             self.alive[k] = 0
             if self.turn.value == k:
-                self.turn.value = self._next(k)
-            self.cond.notify_all()
+                j = self._next(k)
+                if j != k:
+                    self._give(j)
 
 
 class ParticleStepCounter(Tool):
@@ -462,7 +472,8 @@ def plot(result, fname):
     ax2.set_ylabel('R_N (%%) vs %s' % result['reference'])
     ax2.set_ylim(bottom=0)
     ax2.grid(alpha=0.3)
-    ax2.legend(fontsize=8)
+    if ax2.lines:           # no R_N curves without an adaptive run
+        ax2.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(fname, dpi=130)
     plt.close(fig)
@@ -518,9 +529,23 @@ def run_pass(scene_key, jobs, opts, rep):
         queue)) for k, job in enumerate(jobs)]
     for pr in procs:
         pr.start()
-    failed, recs = [], {}
-    for _ in jobs:
-        label, rec, err = queue.get()
+    import queue as queue_mod
+    failed, recs, reported = [], {}, set()
+    while len(reported) < len(jobs):
+        try:
+            label, rec, err = queue.get(timeout=5.0)
+        except queue_mod.Empty:
+            # A run whose process died without a word (a crash in compiled
+            # code) leaves the ring, so that the others go on.
+            for k, (job, pr) in enumerate(zip(jobs, procs)):
+                if job[0] not in reported and not pr.is_alive() and \
+                        queue.empty():
+                    turns.leave(k)
+                    reported.add(job[0])
+                    failed.append('%s: its process ended with exit code %s'
+                                  % (job[0], pr.exitcode))
+            continue
+        reported.add(label)
         if err is not None:
             failed.append('%s:\n%s' % (label, err))
         else:
