@@ -84,8 +84,9 @@ class Turns(object):
     Processes, not threads: libgomp counts the OpenMP threads of every
     team in a process, and with more of them than cores it stops its
     workers spinning between parallel regions, which costs every region a
-    wake-up (measured: runs in turns in threads of one process took about
-    twice as long per step).
+    wake-up (measured: in threads of one process, uniform Level 2 took
+    75 ms per step against 52 ms in processes, adaptive C_r = 1.2 37.5
+    against 24.4 ms).
     """
 
     def __init__(self, n, ctx):
@@ -509,8 +510,8 @@ def run_pass(scene_key, jobs, opts, rep):
     from pysph.solver.utils import get_files, load
     pfreq = 10 ** 9
     done = {}
-    scene = make_scene(*scene_key)
     if opts.interleave <= 0 or len(jobs) == 1:
+        scene = make_scene(*scene_key)
         for label, args, out in jobs:
             print('accuracy_cost: running %s (pass %d of %d) ...'
                   % (label, rep + 1, opts.repeat), flush=True)
