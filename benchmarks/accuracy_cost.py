@@ -1,9 +1,9 @@
 """What accuracy costs in time: uniform and adaptive runs side by side.
 
 Runs, in one invocation, three uniform levels (the finest is the
-reference) and adaptive runs with C_r = 1.05, 1.1, 1.2 (liquid and
-interface at the finest level, gas coarsening to the coarsest) to the same
-end time.  By default (``--interleave 100``) each run has a process of its
+reference) and adaptive runs with C_r = 1.05, 1.1, 1.2 (the interface at
+the finest level; the gas coarsening to the coarsest, and in the deep pool
+the liquid too) to the same end time.  By default (``--interleave 100``) each run has a process of its
 own and the runs step in turns of 100 steps, one at a time, so that a slow
 spell of a shared machine falls on all of them alike; only a run's own
 turns are timed.  ``--interleave 0`` makes them one after another in this
@@ -16,7 +16,9 @@ phase, splits and merges, and the error against the reference:
   common grid, :mod:`pysph_adaptive.metrics`), averaged over the compared
   times;
 * the scene's measured quantities (``crown_height_mm`` and
-  ``crown_width_mm`` for ``wet``): the mean absolute difference over the
+  ``crown_width_mm`` for ``wet``, ``spread_radius_mm`` for ``dry``, the
+  crown and ``cavity_depth_mm`` for ``pool``): the mean absolute
+  difference over the
   compared times where both runs define them, and ``*_rel_final``, the
   relative error at the end time; for ``column``, ``front``, the relative
   error of the surge-front position;
@@ -39,6 +41,12 @@ Scenes:
   paper's 20 x 10 mm domain, Levels 1/2/3 of Table 1, to 2 ms (does not
   finish on two cores).  ``--quick``: an 8 x 4 mm domain with Levels 0/1/2
   = 0.2/0.1/0.05 mm (reference Level 2), to 0.25 ms.
+* ``dry``: one drop on a dry wall (``examples/drop_impact_dry.py``),
+  sizes as ``wet``, but ``--quick`` ends at 0.175 ms (see
+  :func:`dry_scene`); ``--paper`` runs to 1.5 ms.
+* ``pool``: a deep pool (``examples/drop_impact_pool.py``), both phases
+  adapting with the same C_r; ``--quick``: 8 x 6 mm with a 3 mm deep pool
+  to 0.25 ms; ``--paper``: 20 x 20 mm with a 10 mm pool, to 2 ms.
 * ``column``: a liquid column collapsing in a gas-filled tank
   (``pysph_adaptive.testing.BoxScene``); Levels 1/2/3 = 8/4/2 mm; the
   adaptive runs coarsen the gas from 2 to 4 mm.
@@ -46,6 +54,7 @@ Scenes:
 Usage::
 
     python benchmarks/accuracy_cost.py --openmp           # wet, quick
+    python benchmarks/accuracy_cost.py --scene pool --openmp
     python benchmarks/accuracy_cost.py --scene column --openmp
     python benchmarks/accuracy_cost.py --tiny             # a few steps
 
@@ -224,39 +233,107 @@ def column_scene(size):
                 spacing=levels)
 
 
-def wet_scene(size):
-    """The wet film.  ``paper``: the paper's 20 x 10 mm domain, Levels
-    1/2/3 (reference Level 3), to 2 ms.  ``quick`` and ``tiny``: an 8 x 4 mm
-    domain (the drop and the crown to 0.25 ms fit in it; the periodic film
-    is shorter) with Levels 0/1/2 = 0.2/0.1/0.05 mm (reference Level 2), so
-    that the finest uniform run fits on two cores; the adaptive runs keep
-    the liquid at the finest level and coarsen the gas by two levels, as
-    the paper's Level 3 -> 1 runs do."""
-    from drop_impact_wet import D, DropImpactWet, LEVEL_SPACING
+#: The paper's speed-ups against uniform Level 3 for C_r = 1.05 / 1.1 /
+#: 1.2 (Tables 2, 3 and 4 of Yang & Kong).
+PAPER_SPEEDUP = {
+    'wet': {'adaptive Cr=1.05': 2.9, 'adaptive Cr=1.1': 4.3,
+            'adaptive Cr=1.2': 6.1},
+    'dry': {'adaptive Cr=1.05': 3.3, 'adaptive Cr=1.1': 4.7,
+            'adaptive Cr=1.2': 6.7},
+    'pool': {'adaptive Cr=1.05': 4.4, 'adaptive Cr=1.1': 6.6,
+             'adaptive Cr=1.2': 10.2},
+}
+
+
+def drop_scene(size, module, cls_name, quick_height, quick_film=None,
+               quick_tf=0.25e-3, paper_tf=2e-3, adapt_liquid=False,
+               quick_outputs=4):
+    """A drop-impact scene of ``examples/<module>.py``.  ``paper``: the
+    paper's 20 D wide domain, Levels 1/2/3 (reference Level 3), to
+    ``paper_tf``.  ``quick`` and ``tiny``: an 8 D wide domain
+    ``quick_height`` high (the drop and the crown to 0.25 ms fit in it;
+    the periodic layer is shorter; ``quick_film`` is the pool's depth)
+    with Levels 0/1/2 = 0.2/0.1/0.05 mm (reference Level 2), so that the
+    finest uniform run fits on two cores.  The adaptive runs keep the
+    interface at the finest level and coarsen two levels, as the paper's
+    Level 3 -> 1 runs do: the gas only, or with ``adapt_liquid`` both
+    phases with the same C_r (Table 4's runs; Fig. 16's gas 1.1 / liquid
+    1.05 is the scene's own default)."""
+    import importlib
+    from pysph_adaptive.drop_impact import D, LEVEL_SPACING
+    base_cls = getattr(importlib.import_module(module), cls_name)
     if size == 'paper':
-        cls, levels, tf = DropImpactWet, (1, 2, 3), 2e-3
+        cls, levels, tf = base_cls, (1, 2, 3), paper_tf
     else:
-        class SmallWet(DropImpactWet):
-            width = 8 * D
-            height = 4 * D
-        cls, levels = SmallWet, (0, 1, 2)
-        tf = {'tiny': 2e-6, 'quick': 0.25e-3}[size]
+        attrs = dict(width=8 * D, height=quick_height)
+        if quick_film is not None:
+            attrs['film'] = quick_film
+        cls = type('Small' + cls_name, (base_cls,), attrs)
+        levels = (0, 1, 2)
+        tf = {'tiny': 2e-6, 'quick': quick_tf}[size]
     base = ['--tf', tf]
     runs = [('uniform L%d' % k, ['--no-adaptive', '--level', k])
             for k in levels]
     for cr in (1.05, 1.1, 1.2):
-        runs.append(('adaptive Cr=%g' % cr, ['--adaptive', '--level',
-                                             levels[-1], '--coarsest-level',
-                                             levels[0], '--cr-gas', cr]))
+        args = ['--adaptive', '--level', levels[-1], '--coarsest-level',
+                levels[0], '--cr-gas', cr]
+        # the liquid stays at the finest level unless it adapts
+        args += ['--cr-liquid', cr if adapt_liquid else 1.0]
+        runs.append(('adaptive Cr=%g' % cr, args))
+    # Where the liquid adapts, the interface measures look only above half
+    # the pool's depth: next to the bottom wall the coarse liquid's colour
+    # function dips below 1/2 between particles, a rough contour that is
+    # not the liquid-gas interface (it made the tiny pool's adaptive run
+    # 0.41 rough against 0.003 for Level 2).
+    ymin = 0.5 * cls.film if adapt_liquid else 0.0
     return dict(cls=cls, base=base, runs=runs,
+                outputs=4 if size == 'paper' else quick_outputs,
                 reference='uniform L%d' % levels[-1],
-                extent=(0, cls.width, 0.0, cls.height),
+                extent=(0, cls.width, ymin, cls.height),
                 cell=0.0125e-3, periodic_x=(0.0, cls.width), tf=tf,
                 front=None, domain_mm=(cls.width * 1e3, cls.height * 1e3),
-                spacing={k: LEVEL_SPACING[k] for k in levels})
+                spacing={k: LEVEL_SPACING[k] for k in levels},
+                adapts=('gas', 'liquid') if adapt_liquid else ('gas',))
 
 
-SCENES = {'column': column_scene, 'wet': wet_scene}
+def wet_scene(size):
+    """The wet film (Sec. 4.1, Table 2): 8 x 4 mm at quick size, to
+    0.25 ms; the paper's 20 x 10 mm to 2 ms."""
+    from pysph_adaptive.drop_impact import D
+    return drop_scene(size, 'drop_impact_wet', 'DropImpactWet', 4 * D)
+
+
+def dry_scene(size):
+    """One drop on a dry wall (Sec. 4.2, Table 3): 8 x 4 mm at quick size,
+    to 0.175 ms, compared at 7 times (three after the contact at 0.1 ms);
+    the paper's 20 x 10 mm to 1.5 ms.  Table 3's runs are most likely of
+    the three drops of Figs. 13-15 (the text does not say); one drop
+    here, the scene's default.
+
+    Why 0.175 ms: uniform Level 2, the reference, was stopped by the
+    monitors at 0.190 and 0.193 ms in two runs.  A gas particle trapped
+    between the spreading drop and the wall is squeezed by the liquid's
+    pressure swings (+-180 kPa) and flung at the wall at 112 m/s; the
+    wall pressure the gas sees, extrapolated from the gas alone (24 kPa),
+    does not stop it, and it crosses the four wall layers in 57 steps
+    (docs/accuracy_cost.md)."""
+    from pysph_adaptive.drop_impact import D
+    return drop_scene(size, 'drop_impact_dry', 'DropImpactDry', 4 * D,
+                      quick_tf=0.175e-3, paper_tf=1.5e-3, quick_outputs=7)
+
+
+def pool_scene(size):
+    """A deep pool (Sec. 4.3, Table 4), both phases adapting with the same
+    C_r: at quick size 8 x 6 mm with a 3 mm deep pool (three diameters,
+    the paper's is ten) to 0.25 ms; the paper's 20 x 20 mm with a 10 mm
+    pool to 2 ms."""
+    from pysph_adaptive.drop_impact import D
+    return drop_scene(size, 'drop_impact_pool', 'DropImpactPool', 6 * D,
+                      quick_film=3 * D, adapt_liquid=True)
+
+
+SCENES = {'column': column_scene, 'wet': wet_scene, 'dry': dry_scene,
+          'pool': pool_scene}
 
 
 # -- one run ---------------------------------------------------------------------
@@ -466,9 +543,11 @@ def plot(result, fname):
                                                 result['size']))
     for r in result['runs']:
         s = r.get('RN_series')
-        if s and 'RN_gas' in s:
-            ax2.plot(np.array(s['t']), 100 * np.array(s['RN_gas']),
-                     color=colour[r['label']], label=r['label'] + ' gas')
+        for ph, ls in (('gas', '-'), ('liquid', '--')):
+            if s and 'RN_' + ph in s:
+                ax2.plot(np.array(s['t']), 100 * np.array(s['RN_' + ph]),
+                         ls, color=colour[r['label']],
+                         label=r['label'] + ' ' + ph)
     ax2.set_xlabel('t (s)')
     ax2.set_ylabel('R_N (%%) vs %s' % result['reference'])
     ax2.set_ylim(bottom=0)
@@ -601,8 +680,9 @@ def main(argv=None):
                    '100; 0: one run after another)')
     p.add_argument('--keep-output', action='store_true',
                    help='keep the runs\' PySPH output (default: deleted)')
-    p.add_argument('--outputs', type=int, default=4,
-                   help='number of compared times (default 4)')
+    p.add_argument('--outputs', type=int, default=None,
+                   help='number of compared times (default 4; the dry '
+                   'wall at quick size 7)')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
     p.add_argument('--plot-dir', default=os.path.join(ROOT, 'docs'))
     opts = p.parse_args(argv)
@@ -616,6 +696,10 @@ def main(argv=None):
         p.error('--tf must be > 0, got %g' % opts.tf)
     scene_key = (opts.scene, opts.size, opts.tf)
     scene = make_scene(*scene_key)
+    if opts.outputs is None:
+        opts.outputs = scene.get('outputs', 4)
+    if opts.outputs < 1:
+        p.error('--outputs must be >= 1, got %d' % opts.outputs)
     work = tempfile.mkdtemp(prefix='accuracy_cost_')
     runs = list(scene['runs'])
     if opts.h_compare:
@@ -693,9 +777,14 @@ def main(argv=None):
             r['all_particle_steps'], 1)
         r['ideal_speedup_all_particles'] = ideal_all
         r['efficiency_all_particles'] = r['speedup_vs_reference'] / ideal_all
+        # The paper's speed-up of the same C_r against its Level 3 (at the
+        # paper's size only the reference is the same level).
+        r['paper_speedup'] = PAPER_SPEEDUP.get(opts.scene, {}).get(
+            r['label'])
     result = dict(scene=opts.scene, size=opts.size, openmp=opts.openmp,
                   tf=scene['tf'], spacing=scene['spacing'], reference=refl,
                   domain_mm=scene['domain_mm'],
+                  adapting_phases=list(scene.get('adapts', ('gas',))),
                   machine=machine(), runs=results)
     os.makedirs(opts.results, exist_ok=True)
     tag = opts.size + ('_extrapolated' if opts.max_steps else '')

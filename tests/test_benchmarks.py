@@ -80,8 +80,8 @@ def test_accuracy_cost_wet_tiny(tmp_path):
 
 
 def test_accuracy_cost_interleaved_runs_are_the_sequential_ones(tmp_path):
-    """``--interleave``: the runs of a pass step in turns, in threads of one
-    process; each run is the same as when made alone (steps, particle
+    """``--interleave``: the runs of a pass step in turns, each in a process
+    of its own; each run is the same as when made alone (steps, particle
     counts, splits and merges, and the measured crown at every output),
     and only its own turns are timed."""
     import accuracy_cost
@@ -108,6 +108,42 @@ def test_accuracy_cost_interleaved_runs_are_the_sequential_ones(tmp_path):
     ad = turns['adaptive Cr=1.2']
     assert ad['adaptivity_share'] == pytest.approx(
         ad['adaptivity_time'] / ad['wall_time'])
+
+
+def test_accuracy_cost_pool_and_dry_tiny(tmp_path):
+    """``--scene pool`` adapts both phases with the run's C_r, and its
+    interface measures leave out the coarse liquid next to the bottom wall
+    (whose colour function's contour is no liquid-gas interface: with it
+    the adaptive run's roughness was 0.41 against Level 2's 0.003);
+    ``--scene dry`` measures the spread radius.  Each run carries the
+    paper's speed-up of its C_r (Tables 3 and 4)."""
+    import accuracy_cost
+    res = {}
+    for scene in ('pool', 'dry'):
+        res[scene] = accuracy_cost.main([
+            '--scene', scene, '--tiny', '--only', 'adaptive Cr=1.2',
+            '--interleave', '0', '--results', str(tmp_path),
+            '--plot-dir', str(tmp_path)])
+    assert res['pool']['adapting_phases'] == ['gas', 'liquid']
+    assert res['dry']['adapting_phases'] == ['gas']
+    pool = {r['label']: r for r in res['pool']['runs']}
+    ref, ad = pool['uniform L2'], pool['adaptive Cr=1.2']
+    assert ad['args'][ad['args'].index('--cr-liquid') + 1] == '1.2'
+    # Both phases coarsened away from the interface, mass kept.
+    assert 0 < ad['RN_liquid']['mean'] < 0.8
+    assert 0 < ad['RN_gas']['mean'] < 0.8
+    for ph in ('liquid', 'gas'):
+        assert abs(ad['mass_drift_' + ph]) < 1e-12
+    assert ad['paper_speedup'] == 10.2 and ref['paper_speedup'] is None
+    assert ad['error']['roughness'] < 0.02
+    assert set(ad['error']) >= {'crown_height_mm', 'cavity_depth_mm'}
+    dry = {r['label']: r for r in res['dry']['runs']}
+    assert dry['adaptive Cr=1.2']['paper_speedup'] == 6.7
+    assert 'spread_radius_mm' in dry['adaptive Cr=1.2']['measures'][-1]
+    # The liquid drop stays at the finest level on the dry wall.
+    assert dry['adaptive Cr=1.2']['n_final_liquid'] == \
+        dry['uniform L2']['n_final_liquid']
+    assert (tmp_path / 'accuracy_cost_pool_tiny.png').exists()
 
 
 def test_accuracy_cost_h_compare_and_end_time(tmp_path):
