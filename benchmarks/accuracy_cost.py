@@ -3,13 +3,14 @@
 Runs, in one invocation, three uniform levels (the finest is the
 reference) and adaptive runs with C_r = 1.05, 1.1, 1.2 (the interface at
 the finest level; the gas coarsening to the coarsest, and in the deep pool
-the liquid too) to the same end time.  By default (``--interleave 100``) each run has a process of its
-own and the runs step in turns of 100 steps, one at a time, so that a slow
-spell of a shared machine falls on all of them alike; only a run's own
-turns are timed.  ``--interleave 0`` makes them one after another in this
-process.  Records for each: wall and CPU time, steps, particle-steps
-(sum over steps of the particle count), time-averaged and min/max R_N per
-phase, splits and merges, and the error against the reference:
+the liquid too) to the same end time.  By default (``--interleave 100``)
+each run has a process of its own and the runs step in turns of 100
+steps, one at a time, so that a slow spell of a shared machine falls on
+all of them alike; only a run's own turns are timed.  ``--interleave 0``
+makes them one after another in this process.  Records for each: wall
+and CPU time, steps, particle-steps (sum over steps of the particle
+count), time-averaged and min/max R_N per phase, splits and merges, and
+the error against the reference:
 
 * ``interface``: mean distance between the run's liquid--gas interface and
   the reference's at the same times (colour function of the liquid on a
@@ -777,8 +778,9 @@ def main(argv=None):
             r['all_particle_steps'], 1)
         r['ideal_speedup_all_particles'] = ideal_all
         r['efficiency_all_particles'] = r['speedup_vs_reference'] / ideal_all
-        # The paper's speed-up of the same C_r against its Level 3 (at the
-        # paper's size only the reference is the same level).
+        # The paper's speed-up of the same C_r against its Level 3; ours
+        # is against this size's reference (Level 2 at quick size), so the
+        # two compare like with like only at --paper.
         r['paper_speedup'] = PAPER_SPEEDUP.get(opts.scene, {}).get(
             r['label'])
     result = dict(scene=opts.scene, size=opts.size, openmp=opts.openmp,
