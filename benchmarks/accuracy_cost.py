@@ -143,12 +143,19 @@ class Turns(object):
 class ParticleStepCounter(Tool):
     """Sums the fluid particle count over steps (``particle_steps``), and
     the count of every real particle, walls and bodies included
-    (``all_particle_steps``), and times the stepping loop (first pre-step
-    to last post-step): set-up and compilation are not timed.
+    (``all_particle_steps``), and times the stepping loop, from the first
+    step's first pre-step callback to the last post-step: set-up and
+    compilation are not timed.  Give PySPH both of :meth:`tools`, the
+    first before every other tool and the second after them, so that the
+    other tools' pre- and post-step work (the sort at step 0, say) is
+    timed.
 
     With ``turns`` (a :class:`Turns` and this run's index in it) the run
-    passes the turn on after every ``steps_per_turn`` steps, and only the
-    time it steps in its turns is counted.
+    passes the turn on after every ``steps_per_turn`` steps, at the start
+    of the next step, and only the time it steps in its turns is counted.
+    The wait is in the first pre-step callback, so PySPH's profile
+    (``--profile``) counts it in ``Solver.pre_step_callback``, none of the
+    parts of a step that ``benchmarks/step_profile.py`` reads.
     """
 
     def __init__(self, arrays, every_array=None, turns=None,
@@ -165,10 +172,27 @@ class ParticleStepCounter(Tool):
         self._in_turn = 0
         self.n_turns = 1
 
-    def pre_step(self, solver):
+    def tools(self):
+        """``(first, last)``: the tool that starts a step (and waits for
+        the run's turn), and this one, which counts it."""
+        return _StepStart(self), self
+
+    def start_step(self):
         if self.wall0 is None:
             self.wall0 = time.perf_counter()
             self.cpu0 = time.process_time()
+            return
+        if self.turns is None or self._in_turn < self.steps_per_turn:
+            return
+        self._wall_done += time.perf_counter() - self.wall0
+        self._cpu_done += time.process_time() - self.cpu0
+        turns, k = self.turns
+        turns.pass_on(k)
+        turns.wait(k)
+        self.n_turns += 1
+        self._in_turn = 0
+        self.wall0 = time.perf_counter()
+        self.cpu0 = time.process_time()
 
     def post_step(self, solver):
         for pa in self.arrays:
@@ -177,18 +201,18 @@ class ParticleStepCounter(Tool):
             self.all_particle_steps += pa.get_number_of_particles(real=True)
         self.wall = self._wall_done + time.perf_counter() - self.wall0
         self.cpu = self._cpu_done + time.process_time() - self.cpu0
-        if self.turns is None:
-            return
         self._in_turn += 1
-        if self._in_turn >= self.steps_per_turn:
-            turns, k = self.turns
-            self._wall_done, self._cpu_done = self.wall, self.cpu
-            turns.pass_on(k)
-            turns.wait(k)
-            self.n_turns += 1
-            self._in_turn = 0
-            self.wall0 = time.perf_counter()
-            self.cpu0 = time.process_time()
+
+
+class _StepStart(Tool):
+    """First tool of a step: starts :class:`ParticleStepCounter`'s clock
+    and, in turns, waits for the run's turn."""
+
+    def __init__(self, counter):
+        self.counter = counter
+
+    def pre_step(self, solver):
+        self.counter.start_step()
 
 
 def add_step_counter(app, phases=('liquid', 'gas')):
@@ -201,7 +225,8 @@ def add_step_counter(app, phases=('liquid', 'gas')):
         counter.append(ParticleStepCounter([pa for pa in app.particles
                                             if pa.name in phases],
                                            list(app.particles)))
-        return list(orig()) + counter
+        first, last = counter[0].tools()
+        return [first] + list(orig()) + [last]
     app.create_tools = create_tools
     return counter
 
@@ -371,7 +396,8 @@ def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn):
         for t in tools:         # R_N(t) every RN_EVERY steps (Fig. 11)
             if hasattr(t, 'record_every'):
                 t.record_every = RN_EVERY
-        return list(tools) + [c]
+        first, last = c.tools()
+        return [first] + list(tools) + [last]
     app.create_tools = create_tools
     common = [str(a) for a in scene['base'] + args]
     if openmp:
@@ -569,48 +595,41 @@ def make_scene(name, size, tf=None):
     return scene
 
 
-def _turn_worker(scene_key, k, job, openmp, pfreq, steps, turns, queue):
-    """One run of an interleaved pass, in a process of its own."""
+def _turn_worker(job, turns, scene_key, openmp, pfreq, steps):
+    """One run of an interleaved pass (in a process of its own)."""
     label, args, out = job
+    rec, _ = run_one(make_scene(*scene_key), label, args, out, openmp,
+                     pfreq, turns, steps)
+    return rec
+
+
+def _in_turn(worker, k, job, turns, queue, args):
+    """Process target of :func:`in_turns`: ``worker(job, (turns, k),
+    *args)``, its record or its traceback put on ``queue``."""
     try:
-        rec, _ = run_one(make_scene(*scene_key), label, args, out, openmp,
-                         pfreq, (turns, k), steps)
-        queue.put((label, rec, None))
+        queue.put((job[0], worker(job, (turns, k), *args), None))
     except BaseException:       # reported by the parent
         import traceback
         turns.leave(k)
-        queue.put((label, None, traceback.format_exc()))
+        queue.put((job[0], None, traceback.format_exc()))
 
 
-def run_pass(scene_key, jobs, opts, rep):
-    """Make the runs ``jobs`` (label, arguments, output directory): one
-    after another in this process, or with ``opts.interleave`` > 0 each in
-    a process of its own, in turns of that many steps (:class:`Turns`).
-    Returns {label: (record, snapshots)}."""
-    from pysph.solver.utils import get_files, load
-    pfreq = 10 ** 9
-    done = {}
-    if opts.interleave <= 0 or len(jobs) == 1:
-        scene = make_scene(*scene_key)
-        for label, args, out in jobs:
-            print('accuracy_cost: running %s (pass %d of %d) ...'
-                  % (label, rep + 1, opts.repeat), flush=True)
-            done[label] = run_one(scene, label, args, out, opts.openmp,
-                                  pfreq)
-        return done
+def in_turns(worker, jobs, args, name='accuracy_cost'):
+    """Each of ``jobs`` (tuples whose first item is a label) in a process
+    of its own, the processes stepping in turns (:class:`Turns`):
+    ``worker(job, (turns, k), *args)`` for the k-th job, a module-level
+    function that makes the run with those turns and returns its record.
+    Returns {label: record}; raises RuntimeError naming the first run
+    that failed (the others run to their end)."""
     import multiprocessing as mp
-    print('accuracy_cost: pass %d of %d: %s, in turns of %d steps ...'
-          % (rep + 1, opts.repeat, ', '.join(j[0] for j in jobs),
-             opts.interleave), flush=True)
+    import queue as queue_mod
     ctx = mp.get_context('spawn')     # no OpenMP state inherited
     turns = Turns(len(jobs), ctx)
     queue = ctx.Queue()
-    procs = [ctx.Process(target=_turn_worker, name=job[0], args=(
-        scene_key, k, job, opts.openmp, pfreq, opts.interleave, turns,
-        queue)) for k, job in enumerate(jobs)]
+    procs = [ctx.Process(target=_in_turn, name=job[0], args=(
+        worker, k, job, turns, queue, args)) for k, job in enumerate(jobs)]
     for pr in procs:
         pr.start()
-    import queue as queue_mod
     failed, recs, reported = [], {}, set()
     while len(reported) < len(jobs):
         try:
@@ -631,11 +650,35 @@ def run_pass(scene_key, jobs, opts, rep):
             failed.append('%s:\n%s' % (label, err))
         else:
             recs[label] = rec
-            print('accuracy_cost: %s finished' % label, flush=True)
+            print('%s: %s finished' % (name, label), flush=True)
     for pr in procs:
         pr.join()
     if failed:
         raise RuntimeError('interleaved run failed: ' + failed[0])
+    return recs
+
+
+def run_pass(scene_key, jobs, opts, rep):
+    """Make the runs ``jobs`` (label, arguments, output directory): one
+    after another in this process, or with ``opts.interleave`` > 0 each in
+    a process of its own, in turns of that many steps (:func:`in_turns`).
+    Returns {label: (record, snapshots)}."""
+    from pysph.solver.utils import get_files, load
+    pfreq = 10 ** 9
+    done = {}
+    if opts.interleave <= 0 or len(jobs) == 1:
+        scene = make_scene(*scene_key)
+        for label, args, out in jobs:
+            print('accuracy_cost: running %s (pass %d of %d) ...'
+                  % (label, rep + 1, opts.repeat), flush=True)
+            done[label] = run_one(scene, label, args, out, opts.openmp,
+                                  pfreq)
+        return done
+    print('accuracy_cost: pass %d of %d: %s, in turns of %d steps ...'
+          % (rep + 1, opts.repeat, ', '.join(j[0] for j in jobs),
+             opts.interleave), flush=True)
+    recs = in_turns(_turn_worker, jobs, (scene_key, opts.openmp, pfreq,
+                                         opts.interleave))
     # Read the output once every run has finished: nothing beside a run's
     # steps.
     for label, _, out in jobs:

@@ -2,7 +2,7 @@
 
 Usage::
 
-    python benchmarks/long_run_cost.py RUN_DIR [--openmp] [--samples 6] [--steps 100] [--profile]
+    python benchmarks/long_run_cost.py RUN_DIR [--openmp] [--samples 6] [--steps 100] [--interleave 20] [--profile]
 
 ``RUN_DIR`` holds the output of a long adaptive wet-film run, for example
 the paper-size C_r = 1.2 run to 2 ms::
@@ -21,11 +21,17 @@ measured side by side.  This script therefore, in one invocation:
   from ``RUN_DIR/drop_impact_wet.info``) and times ``--steps`` steps of its
   stepping loop (set-up and compilation are not timed);
 * times the uniform reference (the same options with ``--no-adaptive``:
-  Level 3 for ``--paper``) for ``--steps`` steps from its initial state,
-  before the first sample and again after the last;
+  Level 3 for ``--paper``) for ``--steps`` steps from its initial state;
+* by default (``--interleave 20``) makes the reference and every sample
+  each in a process of its own, stepping in turns of 20 steps, one at a
+  time (``accuracy_cost.Turns``), so that a slow spell of a shared
+  machine falls on all of them alike and only a run's own turns are
+  timed.  ``--interleave 0`` times them one after another in this
+  process, the reference before the first sample and again after the
+  last (its two timings differed by 24 % on a busy host);
 * integrates the adaptive cost per step over the run's iterations
   (piecewise linear between the samples) and multiplies the reference's
-  cost per step (the mean of its two timings) by the adaptive run's step
+  cost per step (the mean of its timings) by the adaptive run's step
   count.
 
 The reference's step count is an **assumption**: that the uniform run
@@ -168,14 +174,19 @@ def logged_wall_time(run_dir):
     return dict(wall_time=wall, segments=segments, outputs=entries)
 
 
-def time_steps(cls, label, args, steps, start, openmp, work, profile=False):
+def time_steps(cls, label, args, steps, start, openmp, work, profile=False,
+               turns=None, steps_per_turn=0):
     """Wall time per step of ``steps`` steps from iteration ``start``;
     with ``profile``, also the milliseconds per step of each part of a
     step (PySPH's ``--profile``, read as ``benchmarks/step_profile.py``
-    does)."""
-    out = os.path.join(work, label.replace(' ', '_'))
+    does).  With ``turns`` (an ``accuracy_cost.Turns`` and this run's
+    index in it), the run steps in turns of ``steps_per_turn`` steps and
+    only its own turns are timed."""
+    out = os.path.join(work, label.replace(' ', '_').replace('(', '')
+                       .replace(')', ''))
     scene = dict(cls=cls, base=[])
-    print('long_run_cost: timing %s ...' % label, flush=True)
+    if turns is None:
+        print('long_run_cost: timing %s ...' % label, flush=True)
     if profile:
         from compyle.profile import get_profile_info
         get_profile_info().clear()     # PySPH's profile adds up over runs
@@ -184,7 +195,7 @@ def time_steps(cls, label, args, steps, start, openmp, work, profile=False):
     rec, _ = run_one(scene, label, args + ['--max-steps', start + steps,
                                            '--tf', 1.0] +
                      (['--profile'] if profile else []), out, openmp,
-                     10 ** 9)
+                     10 ** 9, turns, steps_per_turn)
     done = rec['steps'] - start
     if done <= 0 or not rec['status'].startswith('finished'):
         raise SystemExit('long_run_cost: %s did not step (%s)'
@@ -193,11 +204,20 @@ def time_steps(cls, label, args, steps, start, openmp, work, profile=False):
                  wall_time=rec['wall_time'],
                  wall_per_step=rec['wall_time'] / done,
                  particle_steps=rec['particle_steps'],
-                 particles=rec['particle_steps'] / done)
+                 particles=rec['particle_steps'] / done,
+                 turns=rec['turns'] if turns is not None else 0)
     if profile:
         timed['ms_per_step'] = parts_per_step(out, rec['wall_time'], done)
     shutil.rmtree(out, ignore_errors=True)
     return timed
+
+
+def _timed_worker(job, turns, size, openmp, work, profile, steps_per_turn):
+    """One timed run of :func:`main`'s runs in turns, in a process of its
+    own (``job``: label, options, steps, start iteration)."""
+    label, args, steps, start = job
+    return time_steps(scene_class(size), label, args, steps, start, openmp,
+                      work, profile, turns, steps_per_turn)
 
 
 def integrate(samples, first, last):
@@ -249,8 +269,18 @@ def main(argv=None):
                    help='also record where each timed step\'s time goes '
                    '(equations, domain update, neighbour search, tools, '
                    'rest), with PySPH\'s --profile')
+    p.add_argument('--interleave', type=int, default=20, metavar='STEPS',
+                   help='time the reference and every sample each in a '
+                   'process of its own, stepping in turns of STEPS steps, '
+                   'one at a time, so that a slow spell of the machine falls '
+                   'on all of them alike (default %(default)s; 0: one after '
+                   'another, the reference timed before and after the '
+                   'samples)')
     p.add_argument('--results', default=os.path.join(HERE, 'results'))
     opts = p.parse_args(argv)
+    if opts.interleave < 0:
+        p.error('--interleave must be >= 0 steps (0: one after another), '
+                'got %d' % opts.interleave)
     if opts.samples < 2:
         p.error('--samples must be >= 2, got %d' % opts.samples)
     if opts.steps < 1:
@@ -261,15 +291,29 @@ def main(argv=None):
     chosen = pick(states, opts.samples)
     work = tempfile.mkdtemp(prefix='long_run_cost_')
     ref_args = args + ['--no-adaptive']
+    sample_jobs = [('adaptive from %d' % it, args + ['--restart-file', f],
+                    opts.steps, it) for it, f in chosen]
     try:
-        refs = [time_steps(cls, 'reference (1)', ref_args, opts.steps, 0,
-                           opts.openmp, work, opts.profile)]
-        samples = [time_steps(cls, 'adaptive from %d' % it, args +
-                              ['--restart-file', f], opts.steps, it,
-                              opts.openmp, work, opts.profile)
-                   for it, f in chosen]
-        refs.append(time_steps(cls, 'reference (2)', ref_args, opts.steps,
-                               0, opts.openmp, work, opts.profile))
+        if opts.interleave > 0:
+            from accuracy_cost import in_turns
+            jobs = [('reference', ref_args, opts.steps, 0)] + sample_jobs
+            print('long_run_cost: timing %s, in turns of %d steps ...'
+                  % (', '.join(j[0] for j in jobs), opts.interleave),
+                  flush=True)
+            recs = in_turns(_timed_worker, jobs, (
+                opts.size, opts.openmp, work, opts.profile,
+                opts.interleave), name='long_run_cost')
+            refs = [recs['reference']]
+            samples = [recs[j[0]] for j in sample_jobs]
+        else:
+            refs = [time_steps(cls, 'reference (1)', ref_args, opts.steps,
+                               0, opts.openmp, work, opts.profile)]
+            samples = [time_steps(cls, label, a, n, it, opts.openmp, work,
+                                  opts.profile)
+                       for label, a, n, it in sample_jobs]
+            refs.append(time_steps(cls, 'reference (2)', ref_args,
+                                   opts.steps, 0, opts.openmp, work,
+                                   opts.profile))
     finally:
         shutil.rmtree(work, ignore_errors=True)
     from pysph.solver.utils import load
@@ -302,6 +346,7 @@ def main(argv=None):
             reference_wall_time=ref_wall,
             reference_particle_steps=ref_parts, speedup=speedup,
             ideal_speedup=ideal, efficiency=speedup / ideal,
+            interleave=opts.interleave,
             note='reference steps assumed equal to the adaptive run\'s '
             '(%d); adaptive cost integrated over the run from %d samples'
             % (steps, len(samples))),

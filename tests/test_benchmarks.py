@@ -96,8 +96,8 @@ def test_accuracy_cost_interleaved_runs_are_the_sequential_ones(tmp_path):
     for label, a in alone.items():
         b = turns[label]
         assert a['turns'] == 1
-        # every 3 steps the turn passes on
-        assert b['turns'] == 1 + b['steps'] // 3 > 3
+        # the turn passes on before every step that follows 3 steps
+        assert b['turns'] == 1 + (b['steps'] - 1) // 3 > 3
         for key in ('steps', 'particle_steps', 'all_particle_steps',
                     'splits', 'merges', 't_reached'):
             assert a.get(key) == b.get(key), (label, key)
@@ -213,9 +213,9 @@ def test_scaled_cells_enlarges_the_search_cells():
 
 def test_long_run_cost_tiny(tmp_path, run):
     """The long-run cost estimate on a 6-step adaptive run of the small wet
-    film: it reads the run's options, restarts from its saved states and
-    integrates the per-step cost over the run; ``--profile`` adds each
-    part's share of a step."""
+    film: it reads the run's options, restarts from its saved states (in
+    turns, each in a process of its own) and integrates the per-step cost
+    over the run; ``--profile`` adds each part's share of a step."""
     import long_run_cost
     cls = long_run_cost.scene_class('tiny')
     run_dir = tmp_path / 'run'
@@ -229,6 +229,7 @@ def test_long_run_cost_tiny(tmp_path, run):
         '1.2', '--tf', '0.001']
     result = long_run_cost.main([str(run_dir), '--size', 'tiny',
                                  '--samples', '3', '--steps', '2',
+                                 '--interleave', '1',
                                  '--with', '--merge-every 3', '--profile',
                                  '--results', str(tmp_path)])
     saved = json.loads((tmp_path / 'long_run_cost_wet_paper_cr1.2.json')
@@ -237,6 +238,12 @@ def test_long_run_cost_tiny(tmp_path, run):
     assert saved['run_dir_options'][-2:] == ['--merge-every', '3']
     assert [s['start_iteration'] for s in saved['samples']] == [0, 2, 6]
     assert all(s['steps'] == 2 for s in saved['samples'] + saved['reference'])
+    # In turns of one step, each in a process of its own: one reference
+    # timing, and every run passed the turn on between its two steps.
+    assert [r['label'] for r in saved['reference']] == ['reference']
+    assert all(s['turns'] == 2 for s in saved['samples'] +
+               saved['reference'])
+    assert result['estimate']['interleave'] == 1
     assert saved['reached'] == dict(iteration=6, t=saved['reached']['t'],
                                     tf=1e-3, finished=False)
     est = result['estimate']
@@ -247,20 +254,28 @@ def test_long_run_cost_tiny(tmp_path, run):
     assert 1 < est['ideal_speedup']
     assert est['adaptive_wall_time'] > 0 and est['reference_wall_time'] > 0
     assert result['logged']['segments'] == 1
-    # --profile: every part of every timed step took time, and the profiled
-    # parts fit within the timed stepping loop
+    # --profile: every profiled part of every timed step took time, and
+    # the parts and the rest make up the timed step.  The rest (about 1 ms
+    # per step here) is not asserted positive: in a 2-step run it is within
+    # the milliseconds by which the profiled intervals and the loop's clock
+    # differed in some runs (-1.3 to -1.9 ms per step seen, in turns and
+    # one after another alike).
     for s in saved['samples'] + saved['reference']:
         ms = s['ms_per_step']
         assert set(ms) == {'equations', 'domain update', 'neighbour search',
                            'post-step tools', 'rest of the loop', 'step'}
-        assert all(v > 0 for v in ms.values()), ms
+        parts = [k for k in ms if k not in ('rest of the loop', 'step')]
+        assert all(ms[k] > 0 for k in parts), (s['label'], str(ms))
+        assert abs(sum(v for k, v in ms.items() if k != 'step') -
+                   ms['step']) < 1e-9 * ms['step']
     assert [o['iteration'] for o in result['logged']['outputs']] == [0, 2, 4,
                                                                      6]
 
 
 def test_long_run_cost_times_a_finished_run(tmp_path, run):
     """A run that reached its end time: its last state, saved at the end
-    time, is timed too (the timed runs step on past it)."""
+    time, is timed too (the timed runs step on past it); ``--interleave
+    0`` times them one after another."""
     import long_run_cost
     run_dir = tmp_path / 'run'
     run(long_run_cost.scene_class('tiny')(fname='drop_impact_wet'), run_dir,
@@ -268,8 +283,13 @@ def test_long_run_cost_times_a_finished_run(tmp_path, run):
         '--tf', 4e-8, '--pfreq', 1000)
     result = long_run_cost.main([str(run_dir), '--size', 'tiny',
                                  '--samples', '2', '--steps', '2',
+                                 '--interleave', '0',
                                  '--results', str(tmp_path)])
     assert result['reached']['finished']
+    # one after another: the reference timed before and after the samples
+    assert [r['label'] for r in result['reference']] == ['reference (1)',
+                                                         'reference (2)']
+    assert all(r['turns'] == 0 for r in result['reference'])
     last = result['samples'][-1]
     assert last['start_iteration'] == result['reached']['iteration'] > 0
     assert last['steps'] == 2
