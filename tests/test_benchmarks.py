@@ -375,3 +375,18 @@ def test_query_cost_tiny(tmp_path):
         for v in r['thirds'].values():
             assert v['ns_per_query'] > 0 and v['neighbours_per_query'] > 10
     assert (tmp_path / 'query_cost_serial.json').exists()
+
+
+@pytest.mark.parametrize('script, argv', [
+    ('accuracy_cost', ['--interleave', '-1']),
+    ('long_run_cost', ['no_such_run_dir', '--interleave', '-1']),
+])
+def test_negative_interleave_is_refused_before_any_run(script, argv, capsys):
+    """``--interleave`` below 0 stops with an error naming it and the
+    allowed range, before any run is made or any file read."""
+    mod = __import__(script)
+    with pytest.raises(SystemExit) as exc:
+        mod.main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert '--interleave must be >= 0' in err and 'got -1' in err
