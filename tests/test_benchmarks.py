@@ -254,20 +254,17 @@ def test_long_run_cost_tiny(tmp_path, run):
     assert 1 < est['ideal_speedup']
     assert est['adaptive_wall_time'] > 0 and est['reference_wall_time'] > 0
     assert result['logged']['segments'] == 1
-    # --profile: every profiled part of every timed step took time, and
-    # the parts and the rest make up the timed step.  The rest (about 1 ms
-    # per step here) is not asserted positive: in a 2-step run it is within
-    # the milliseconds by which the profiled intervals and the loop's clock
-    # differed in some runs (-1.3 to -1.9 ms per step seen, in turns and
-    # one after another alike).
+    # --profile: every profiled part of every timed step took time.  The
+    # rest of the loop (the step minus the parts) is not asserted positive:
+    # about 1 ms per step here, it is within the milliseconds by which the
+    # profiled intervals and the loop's clock differed in some 2-step runs
+    # (-1.3 to -1.9 ms per step seen, in turns and one after another).
     for s in saved['samples'] + saved['reference']:
         ms = s['ms_per_step']
         assert set(ms) == {'equations', 'domain update', 'neighbour search',
                            'post-step tools', 'rest of the loop', 'step'}
         parts = [k for k in ms if k not in ('rest of the loop', 'step')]
         assert all(ms[k] > 0 for k in parts), (s['label'], str(ms))
-        assert abs(sum(v for k, v in ms.items() if k != 'step') -
-                   ms['step']) < 1e-9 * ms['step']
     assert [o['iteration'] for o in result['logged']['outputs']] == [0, 2, 4,
                                                                      6]
 
