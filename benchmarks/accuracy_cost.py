@@ -364,23 +364,28 @@ SCENES = {'column': column_scene, 'wet': wet_scene, 'dry': dry_scene,
 
 # -- one run ---------------------------------------------------------------------
 def run_one(scene, label, args, out, openmp, pfreq, turns=None,
-            steps_per_turn=100):
+            steps_per_turn=100, read_output=True):
     """One run; returns its record and its output snapshots.  With
     ``turns`` (a :class:`Turns` and this run's index) it waits for its
     turn before its set-up, steps in turns of ``steps_per_turn`` steps,
     and reads its output before it leaves the ring, so that nothing of it
-    runs beside another run's steps."""
+    runs beside another run's steps.  With ``read_output=False`` the
+    output is not read back: the record has only the timing, step and
+    adaptivity numbers (no measures, mass drift or final counts) and no
+    snapshots are returned."""
     if turns is None:
-        return _run_one(scene, label, args, out, openmp, pfreq, None, 0)
+        return _run_one(scene, label, args, out, openmp, pfreq, None, 0,
+                        read_output)
     turns[0].wait(turns[1])
     try:
         return _run_one(scene, label, args, out, openmp, pfreq, turns,
-                        steps_per_turn)
+                        steps_per_turn, read_output)
     finally:
         turns[0].leave(turns[1])
 
 
-def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn):
+def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn,
+             read_output=True):
     from pysph.solver.utils import get_files, load
     app = scene['cls'](fname='run')
     counter = {}
@@ -412,8 +417,7 @@ def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn):
         status = 'stopped by monitor: %s' % str(exc).replace(
             os.path.dirname(os.path.abspath(out)) + os.sep, '')
     wall, cpu = counter['tool'].wall, counter['tool'].cpu
-    files = get_files(out, 'run')
-    snaps = [load(f) for f in files]
+    snaps = [load(f) for f in get_files(out, 'run')] if read_output else []
     rec = dict(label=label, status=status, args=[str(a) for a in args],
                wall_time=wall,
                cpu_time=cpu, steps=int(app.solver.count),
@@ -423,17 +427,19 @@ def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn):
                turns=int(counter['tool'].n_turns))
     # The scene's own measured quantities (crown height and width for the
     # wet film) at every output.
-    rec['measures'] = []
-    for snap in snaps:
-        t = float(snap['solver_data']['t'])
-        m = {k: float(v) for k, v in app.measure(snap['arrays'], t).items()}
-        rec['measures'].append(dict(t=t, **m))
+    if read_output:
+        rec['measures'] = []
+        for snap in snaps:
+            t = float(snap['solver_data']['t'])
+            m = {k: float(v) for k, v in
+                 app.measure(snap['arrays'], t).items()}
+            rec['measures'].append(dict(t=t, **m))
+        first, last = snaps[0]['arrays'], snaps[-1]['arrays']
+        for ph in ('liquid', 'gas'):
+            m0, m1 = first[ph].get('m').sum(), last[ph].get('m').sum()
+            rec['mass_drift_' + ph] = float((m1 - m0) / m0)
+            rec['n_final_' + ph] = int(last[ph].get_number_of_particles())
     tool = app.adaptivity_tool()
-    first, last = snaps[0]['arrays'], snaps[-1]['arrays']
-    for ph in ('liquid', 'gas'):
-        m0, m1 = first[ph].get('m').sum(), last[ph].get('m').sum()
-        rec['mass_drift_' + ph] = float((m1 - m0) / m0)
-        rec['n_final_' + ph] = int(last[ph].get_number_of_particles())
     if tool is not None:
         s = tool.series()
         rec.update(splits=int(tool.n_split), merges=int(tool.n_merge),

@@ -195,7 +195,7 @@ def time_steps(cls, label, args, steps, start, openmp, work, profile=False,
     rec, _ = run_one(scene, label, args + ['--max-steps', start + steps,
                                            '--tf', 1.0] +
                      (['--profile'] if profile else []), out, openmp,
-                     10 ** 9, turns, steps_per_turn)
+                     10 ** 9, turns, steps_per_turn, read_output=False)
     done = rec['steps'] - start
     if done <= 0 or not rec['status'].startswith('finished'):
         raise SystemExit('long_run_cost: %s did not step (%s)'

@@ -322,15 +322,15 @@ def test_wrap_cost_tiny(tmp_path):
 def test_step_profile_tiny(tmp_path):
     """The step profile on 3 steps: both runs profiled, each part's time
     read from its own run (PySPH's profile adds up over runs unless
-    cleared), the parts summing to the step."""
+    cleared), every profiled part found and timed.  (The rest of the loop
+    is the step minus the parts, so their sum is not a check.)"""
     import step_profile
     res = step_profile.main(['--steps', '3', '--results', str(tmp_path)])
     for run in res['runs'].values():
         ms = run['ms_per_step']
-        assert ms['equations'] > 0 and ms['domain update'] > 0
-        assert 0 < ms['equations'] < ms['step']
-        parts = sum(v for k, v in ms.items() if k != 'step')
-        assert abs(parts - ms['step']) < 1e-9 * ms['step']
+        for label, _ in step_profile.PARTS:
+            assert ms[label] > 0, label
+        assert ms['equations'] < ms['step']
     assert res['particle_ratio'] > 1
     assert (tmp_path / 'step_profile_serial.json').exists()
 
