@@ -20,7 +20,7 @@ from pysph.solver.application import Application
 from pysph.sph.scheme import add_bool_argument
 
 from .scene import H_UPDATES, default_gas, default_liquid
-from .scheme import (CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES,
+from .scheme import (CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES, WALL_PRESSURES,
                      MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS,
                      YangKongScheme)
 from .scene import SceneEffects
@@ -127,6 +127,14 @@ class TwoPhaseApplication(Application):
                            'the momentum term between unlike phases: signed '
                            '(Eq. 12) or no-tension (each clipped at 0, so '
                            'a liquid in tension does not pull gas in) '
+                           '(default %(default)s).')
+        group.add_argument('--wall-pressure', choices=WALL_PRESSURES,
+                           default=d.get('wall_pressure', 'shared'),
+                           dest='wall_pressure', help='Wall pressure each '
+                           'phase sees: per-phase (extrapolated from its own '
+                           'particles) or shared (one pressure from both '
+                           'phases, so that the liquid cannot drive a '
+                           'trapped gas particle through the wall) '
                            '(default %(default)s).')
         group.add_argument('--shift-coeff', type=float,
                            default=d.get('shift_coeff', 0.0),
@@ -275,6 +283,7 @@ class TwoPhaseApplication(Application):
                 neighbour_count=o.neighbour_count,
                 momentum_pressure=o.momentum_pressure,
                 cross_phase_pressure=o.cross_phase_pressure,
+                wall_pressure=o.wall_pressure,
                 shift_coeff=o.shift_coeff,
                 shift_phases=self._shift_phases(o.shift_phases))
         except ValueError as exc:

@@ -27,6 +27,10 @@ MOMENTUM_PRESSURES = ('absolute', 'gauge')
 #: clipped at zero (no tension across the interface).
 CROSS_PHASE_PRESSURES = ('signed', 'no-tension')
 
+#: The wall pressure each phase sees: extrapolated from that phase alone,
+#: or one wall pressure from both phases.
+WALL_PRESSURES = ('per-phase', 'shared')
+
 #: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
 NEIGHBOUR_COUNTS = ('smooth', 'count')
 
@@ -153,6 +157,18 @@ class YangKongScheme(Scheme):
         ``'no-tension'`` (pairs of unlike phases clip each pressure at
         zero, :class:`~pysph_adaptive.equations.MomentumPressureNoTension`;
         the scenes' default).
+    wall_pressure : str
+        ``'per-phase'`` (default here): each phase sees a wall pressure
+        extrapolated from its own particles alone
+        (:class:`~pysph_adaptive.equations.SolidWallPressure`, slot 0
+        liquid, 1 gas).  ``'shared'`` (the scenes' default): one wall
+        pressure extrapolated from the particles of every phase, the
+        pressure being continuous across the interface.  With
+        ``'per-phase'`` a gas particle trapped between the liquid and the
+        wall is pushed by the liquid's pressure and held back only by the
+        gas's, and can be driven through the wall (the dry wall's uniform
+        Level 2 run, docs/accuracy_cost.md); a wall touched by one phase
+        only gets the same pressure either way.
     neighbour_count : str
         ``'count'`` (default, the raw count as printed) or ``'smooth'``
         (kernel estimate of :math:`N_i`); see
@@ -184,7 +200,7 @@ class YangKongScheme(Scheme):
                  interface_eps=0.0,
                  neighbour_count='count', momentum_pressure='absolute',
                  cross_phase_pressure='signed', shift_coeff=0.0,
-                 shift_phases=()):
+                 shift_phases=(), wall_pressure='per-phase'):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
@@ -208,6 +224,7 @@ class YangKongScheme(Scheme):
         self.cross_phase_pressure = cross_phase_pressure
         self.shift_coeff = shift_coeff
         self.shift_phases = tuple(shift_phases)
+        self.wall_pressure = wall_pressure
         self.validate()
         super(YangKongScheme, self).__init__(
             fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
@@ -252,6 +269,9 @@ class YangKongScheme(Scheme):
         _check(self.cross_phase_pressure in CROSS_PHASE_PRESSURES,
                "cross_phase_pressure must be one of %s, got %r"
                % (', '.join(CROSS_PHASE_PRESSURES), self.cross_phase_pressure))
+        _check(self.wall_pressure in WALL_PRESSURES,
+               "wall_pressure must be one of %s, got %r"
+               % (', '.join(WALL_PRESSURES), self.wall_pressure))
         _check(self.shift_coeff >= 0, "shift_coeff (particle shifting A) must "
                "be >= 0 (0 = off), got %r" % (self.shift_coeff,))
         for ph in self.shift_phases:
@@ -318,6 +338,12 @@ class YangKongScheme(Scheme):
                                  % (pa.name, self.effects.phases,
                                     self.effects.solid_names))
 
+    def wall_slot(self, phase):
+        """Wall-pressure slot a phase reads (``pw0`` or ``pw1``): its own
+        with ``wall_pressure='per-phase'``, the shared slot 0 otherwise."""
+        return self.effects.slot(phase) if self.wall_pressure == 'per-phase' \
+            else 0
+
     def shifted_phases(self):
         """Phases whose particles are shifted (none if ``shift_coeff`` is 0)."""
         return self.shift_phases if self.shift_coeff > 0 else ()
@@ -334,11 +360,17 @@ class YangKongScheme(Scheme):
                     for f in fluids]
         groups = [Group(equations=eos, real=False, name='state_equation')]
 
-        if solids:
+        if solids and self.wall_pressure == 'per-phase':
             wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
                                          gx=g[0], gy=g[1], gz=g[2],
                                          p_ref=self.p_ref)
                     for s in solids for f in fluids]
+        elif solids:
+            wall = [eq.SolidWallPressure(dest=s, sources=fluids, slot=0,
+                                         gx=g[0], gy=g[1], gz=g[2],
+                                         p_ref=self.p_ref)
+                    for s in solids]
+        if solids:
             groups.append(Group(equations=wall, real=False,
                                 name='wall_pressure'))
 
@@ -374,7 +406,7 @@ class YangKongScheme(Scheme):
                     dest=f, sources=unlike, eps=self.interface_eps))
             if solids:
                 forces.append(eq.MomentumPressureSolid(
-                    dest=f, sources=solids, slot=fx.slot(f), p_b=p_b))
+                    dest=f, sources=solids, slot=self.wall_slot(f), p_b=p_b))
             if fx.artificial_viscosity:
                 forces.append(eq.MonaghanArtificialViscosity(dest=f,
                                                              sources=fluids))
@@ -416,7 +448,7 @@ class YangKongScheme(Scheme):
             if motion != 'rigid':
                 continue
             forces.extend(eq.FluidPressureForceOnSolid(
-                dest=body, sources=[f], slot=fx.slot(f), p_b=p_b)
+                dest=body, sources=[f], slot=self.wall_slot(f), p_b=p_b)
                 for f in fluids)
             forces.append(eq.RigidBodyAcceleration(
                 dest=body, sources=None, gx=g[0], gy=g[1], gz=g[2]))

@@ -51,3 +51,71 @@ def test_no_tension_cross_phase_pressure(p_liquid):
     else:
         assert np.isclose(a_g, b_g, rtol=1e-14) and np.isclose(a_l, b_l,
                                                                rtol=1e-14)
+
+
+def _trapped_gas(wall_pressure, p_liquid=1e5, p_gas=1e4):
+    """One gas particle in a pocket between the liquid and a wall (four
+    layers), the liquid touching the wall on either side of it, as under
+    a spreading drop.  The scheme's own equations (pressure terms only).
+    Returns the gas particle's y-acceleration and the top wall row's
+    ``pw0``, ``pw1`` (x from -10 to 10 spacings)."""
+    from pysph.tools.sph_evaluator import SPHEvaluator
+    from pysph_adaptive.scene import SceneEffects
+    from pysph_adaptive.scheme import YangKongScheme, make_solid
+    xs = np.arange(-10, 11) * DX
+    X, Y = np.meshgrid(xs, -(np.arange(4) + 0.5) * DX)
+    wall = make_solid('wall', X, Y, DX)
+    gas = make_fluid('gas', [0.0], [0.5 * DX], DX, default_gas())
+    X, Y = np.meshgrid(xs, (np.arange(5) + 0.5) * DX)
+    pocket = (X == 0) & (Y < DX)
+    liquid = make_fluid('liquid', X[~pocket], Y[~pocket], DX,
+                        default_liquid())
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    fx = SceneEffects(viscosity=False, artificial_viscosity=False,
+                      repulsion=False, shepard_every=0, h_update='constant',
+                      solids={'wall': 'fixed'})
+    scheme = YangKongScheme(effects=fx, phase_props=props, dim=2,
+                            cross_phase_pressure='no-tension',
+                            wall_pressure=wall_pressure)
+    arrays = [liquid, gas, wall]
+    scheme.setup_properties(arrays)
+    for pa, p in ((liquid, p_liquid), (gas, p_gas)):
+        pp = props[pa.name]        # the state equation recomputes p from rho
+        pa.rho[:] = pp.rho_ref + (p - scheme.p_ref) / pp.c ** 2
+    SPHEvaluator(arrays=arrays, equations=scheme.get_equations(), dim=2,
+                 kernel=YangKongKernel(dim=2)).evaluate()
+    # copies: the arrays' memory goes with them
+    return gas.av[0], wall.pw0[:21].copy(), wall.pw1[:21].copy()
+
+
+def test_shared_wall_pressure_holds_trapped_gas():
+    """The liquid (100 kPa) pushes a gas particle (10 kPa) trapped in a
+    pocket at the wall towards the wall.  Per phase, the wall holds the
+    gas back with the gas's own pressure only (every ``pw1`` is 10 kPa),
+    and the liquid's push wins by p_l / p_g.  Shared, the wall under the
+    pocket takes its pressure from both phases (mostly the liquid, which
+    touches it), and the gas is pushed into the wall with under a third
+    of the acceleration: measured 8.5e6 against 2.8e7 m/s^2."""
+    a_pp, pw0_pp, pw1_pp = _trapped_gas('per-phase')
+    a_sh, pw0_sh, pw1_sh = _trapped_gas('shared')
+    assert np.allclose(pw1_pp, 1e4, rtol=1e-12)
+    assert np.allclose(pw0_pp, 1e5, rtol=1e-12)
+    # shared: between the two phases' pressures under the pocket, lowest
+    # right under it, the liquid's beyond the gas particle's reach
+    assert 1e4 < pw0_sh[10] < 1e5 and np.argmin(pw0_sh) == 10
+    assert np.allclose(pw0_sh[[0, 20]], 1e5, rtol=1e-12)
+    assert a_pp < 0 and a_sh < 0
+    assert abs(a_sh) < abs(a_pp) / 3.0
+
+
+def test_shared_wall_pressure_at_equal_pressures():
+    """With the same pressure in both phases (20 kPa) the wall pressure
+    is that pressure either way, and so is the gas particle's force."""
+    a_pp, pw0_pp, pw1_pp = _trapped_gas('per-phase', p_liquid=2e4,
+                                        p_gas=2e4)
+    a_sh, pw0_sh, _ = _trapped_gas('shared', p_liquid=2e4, p_gas=2e4)
+    assert np.allclose(pw0_sh, 2e4, rtol=1e-12)
+    assert np.allclose(pw0_pp, 2e4, rtol=1e-12)
+    # the wall row beyond the gas particle's reach has no gas: p_ref
+    assert np.allclose(pw1_pp[[0, 20]], 1e4, rtol=1e-12)
+    assert np.isclose(a_sh, a_pp, rtol=1e-10, atol=1e-6 * abs(a_pp) + 1.0)

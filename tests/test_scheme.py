@@ -96,6 +96,7 @@ def test_unknown_effect_name_raises():
     (dict(band_every=0), 'band_every'),
     (dict(adapt_every=1.5), 'adapt_every'),
     (dict(merge_every=0), 'merge_every'),
+    (dict(wall_pressure='mixed'), 'wall_pressure'),
 ])
 def test_bad_scheme_parameters_raise(kw, match):
     fx = SceneEffects()
@@ -191,3 +192,31 @@ def test_smooth_neighbour_count_is_its_own_equation():
     eqs = all_equations(s)
     assert any(isinstance(e, eq.SmoothNeighbourCount) for e in eqs)
     assert not any(isinstance(e, eq.NeighbourCount) for e in eqs)
+
+
+@pytest.mark.parametrize('wall_pressure', ['per-phase', 'shared'])
+def test_wall_pressure_wiring(wall_pressure):
+    """Per phase: one wall-pressure equation per phase, each phase reading
+    its own slot.  Shared: one equation from both phases into slot 0,
+    which every phase (and the body's reaction) reads."""
+    fx = SceneEffects(solids={'wall': 'fixed', 'body': 'rigid'})
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    scheme = YangKongScheme(effects=fx, phase_props=props,
+                            wall_pressure=wall_pressure)
+    eqs = all_equations(scheme)
+    wall = sorted((e.dest, tuple(e.sources), e.slot) for e in eqs
+                  if isinstance(e, eq.SolidWallPressure))
+    reads = sorted((e.dest, e.slot) for e in eqs
+                   if isinstance(e, eq.MomentumPressureSolid))
+    body = sorted((tuple(e.sources), e.slot) for e in eqs
+                  if isinstance(e, eq.FluidPressureForceOnSolid))
+    if wall_pressure == 'per-phase':
+        assert wall == [(s, (f,), k) for s in ('body', 'wall')
+                        for f, k in (('gas', 1), ('liquid', 0))]
+        assert reads == [('gas', 1), ('liquid', 0)]
+        assert body == [(('gas',), 1), (('liquid',), 0)]
+    else:
+        assert wall == [('body', ('liquid', 'gas'), 0),
+                        ('wall', ('liquid', 'gas'), 0)]
+        assert reads == [('gas', 0), ('liquid', 0)]
+        assert body == [(('gas',), 0), (('liquid',), 0)]
