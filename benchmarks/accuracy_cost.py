@@ -43,7 +43,7 @@ Scenes:
   finish on two cores).  ``--quick``: an 8 x 4 mm domain with Levels 0/1/2
   = 0.2/0.1/0.05 mm (reference Level 2), to 0.25 ms.
 * ``dry``: one drop on a dry wall (``examples/drop_impact_dry.py``),
-  sizes as ``wet``, but ``--quick`` ends at 0.175 ms (see
+  sizes as ``wet`` (``--quick`` to 0.25 ms, compared at 10 times; see
   :func:`dry_scene`); ``--paper`` runs to 1.5 ms.
 * ``pool``: a deep pool (``examples/drop_impact_pool.py``), both phases
   adapting with the same C_r; ``--quick``: 8 x 6 mm with a 3 mm deep pool
@@ -331,21 +331,20 @@ def wet_scene(size):
 
 def dry_scene(size):
     """One drop on a dry wall (Sec. 4.2, Table 3): 8 x 4 mm at quick size,
-    to 0.175 ms, compared at 7 times (three after the contact at 0.1 ms);
+    to 0.25 ms, compared at 10 times (six after the contact at 0.1 ms);
     the paper's 20 x 10 mm to 1.5 ms.  Table 3's runs are most likely of
     the three drops of Figs. 13-15 (the text does not say); one drop
     here, the scene's default.
 
-    Why 0.175 ms: uniform Level 2, the reference, was stopped by the
-    monitors at 0.190 and 0.193 ms in two runs.  A gas particle trapped
-    between the spreading drop and the wall is squeezed by the liquid's
-    pressure swings (+-180 kPa) and flung at the wall at 112 m/s; the
-    wall pressure the gas sees, extrapolated from the gas alone (24 kPa),
-    does not stop it, and it crosses the four wall layers in 57 steps
-    (docs/accuracy_cost.md)."""
+    Until the wall pressure was shared by both phases (``--wall-pressure
+    shared``, the default since 2026-12-17) the quick size ended at
+    0.175 ms: with the per-phase wall pressure, uniform Level 2, the
+    reference, was stopped by the monitors at 0.190 ms, a gas particle
+    trapped between the spreading drop and the wall having been driven
+    through the wall (docs/accuracy_cost.md)."""
     from pysph_adaptive.drop_impact import D
     return drop_scene(size, 'drop_impact_dry', 'DropImpactDry', 4 * D,
-                      quick_tf=0.175e-3, paper_tf=1.5e-3, quick_outputs=7)
+                      paper_tf=1.5e-3, quick_outputs=10)
 
 
 def pool_scene(size):

@@ -251,7 +251,8 @@ class MomentumPressureSolid(Equation):
 
     :math:`m_w/\rho_w = V_w`; :math:`p_w^{(k)}` is the wall pressure
     extrapolated from phase :math:`k` of the destination
-    (:class:`SolidWallPressure`), held in ``pw0`` (liquid) or ``pw1`` (gas).
+    (:class:`SolidWallPressure`), held in ``pw0`` (liquid, or both phases'
+    shared pressure) or ``pw1`` (gas).
     ``p_b`` is subtracted from both pressures as in
     :class:`MomentumPressure`.
     """
@@ -349,9 +350,13 @@ class SolidWallPressure(Equation):
               \mathbf{a}_w) \cdot \sum_{f \in k} \rho_f (\mathbf{r}_w -
               \mathbf{r}_f) \bar W_{wf}}{\sum_{f \in k} \bar W_{wf}}
 
-    Each phase gets its own wall pressure (slot 0 liquid, 1 gas), so a wall
-    in contact with both does not feel a 1000 : 1.29 density mix.  A wall
-    particle with no neighbour of the phase gets ``p_ref``.
+    :math:`k` is the equation's sources, written to slot ``slot`` (``pw0``
+    or ``pw1``): one phase per slot (slot 0 liquid, 1 gas) with the
+    scheme's ``wall_pressure='per-phase'``, or both phases into slot 0 with
+    ``'shared'``.  Each neighbour enters the hydrostatic term with its own
+    density, so a wall in contact with both phases does not mix a
+    1000 : 1.29 density either way.  A wall particle with no neighbour
+    among the sources gets ``p_ref``.
     :math:`\mathbf{a}_w` is the solid's acceleration (``abx, aby, abz``),
     which lets the same wall carry a rigid body.
     """
