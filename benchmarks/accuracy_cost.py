@@ -569,6 +569,13 @@ def plot(result, fname):
                   color=colour[r['label']], label=r['label'])
     ax.set_xlabel('wall time (s)')
     ax.set_ylabel('mean interface distance to %s (mm)' % result['reference'])
+    # plain numbers at 1, 2, 5 x 10^k: the default labels of the minor
+    # ticks overlap when an axis spans less than a decade or two
+    from matplotlib.ticker import FormatStrFormatter, LogLocator, NullFormatter
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(LogLocator(subs=(1.0, 2.0, 5.0)))
+        axis.set_major_formatter(FormatStrFormatter('%g'))
+        axis.set_minor_formatter(NullFormatter())
     ax.grid(alpha=0.3, which='both')
     ax.legend(fontsize=8)
     ax.set_title('Cost of accuracy (%s, %s)' % (result['scene'],
