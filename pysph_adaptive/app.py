@@ -129,13 +129,14 @@ class TwoPhaseApplication(Application):
                            'a liquid in tension does not pull gas in) '
                            '(default %(default)s).')
         group.add_argument('--wall-pressure', choices=WALL_PRESSURES,
-                           default=d.get('wall_pressure', 'shared'),
+                           default=d.get('wall_pressure', 'larger'),
                            dest='wall_pressure', help='Wall pressure each '
                            'phase sees: per-phase (extrapolated from its own '
-                           'particles) or shared (one pressure from both '
-                           'phases, so that the liquid cannot drive a '
-                           'trapped gas particle through the wall) '
-                           '(default %(default)s).')
+                           'particles), shared (one pressure from both '
+                           'phases) or larger (the larger of the two, so '
+                           'that the liquid can neither drive a trapped gas '
+                           'particle through the wall nor, in tension, pull '
+                           'one in) (default %(default)s).')
         group.add_argument('--shift-coeff', type=float,
                            default=d.get('shift_coeff', 0.0),
                            dest='shift_coeff', help='Particle shifting '

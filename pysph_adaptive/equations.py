@@ -251,8 +251,8 @@ class MomentumPressureSolid(Equation):
 
     :math:`m_w/\rho_w = V_w`; :math:`p_w^{(k)}` is the wall pressure
     extrapolated from phase :math:`k` of the destination
-    (:class:`SolidWallPressure`), held in ``pw0`` (liquid, or both phases'
-    shared pressure) or ``pw1`` (gas).
+    (:class:`SolidWallPressure`, :class:`LargerWallPressure`), held in
+    ``pw0`` (liquid), ``pw1`` (gas) or ``pw2`` (both phases).
     ``p_b`` is subtracted from both pressures as in
     :class:`MomentumPressure`.
     """
@@ -267,12 +267,14 @@ class MomentumPressureSolid(Equation):
         d_av[d_idx] = 0.0
         d_aw[d_idx] = 0.0
 
-    def loop(self, d_idx, s_idx, d_rho, d_p, s_V, s_pw0, s_pw1, d_au, d_av,
-             d_aw, DWI, DWJ):
+    def loop(self, d_idx, s_idx, d_rho, d_p, s_V, s_pw0, s_pw1, s_pw2, d_au,
+             d_av, d_aw, DWI, DWJ):
         if self.slot == 0:
             pw = s_pw0[s_idx]
-        else:
+        elif self.slot == 1:
             pw = s_pw1[s_idx]
+        else:
+            pw = s_pw2[s_idx]
         fac = -0.5 * s_V[s_idx] * (d_p[d_idx] + pw - 2.0 * self.p_b) / d_rho[d_idx]  # Eq. (12)
         d_au[d_idx] += fac * (DWI[0] + DWJ[0])
         d_av[d_idx] += fac * (DWI[1] + DWJ[1])
@@ -305,12 +307,14 @@ class FluidPressureForceOnSolid(Equation):
         d_fy[d_idx] = 0.0
         d_fz[d_idx] = 0.0
 
-    def loop(self, d_idx, s_idx, d_V, d_pw0, d_pw1, s_m, s_p, s_rho, d_fx,
-             d_fy, d_fz, DWI, DWJ):
+    def loop(self, d_idx, s_idx, d_V, d_pw0, d_pw1, d_pw2, s_m, s_p, s_rho,
+             d_fx, d_fy, d_fz, DWI, DWJ):
         if self.slot == 0:
             pw = d_pw0[d_idx]
-        else:
+        elif self.slot == 1:
             pw = d_pw1[d_idx]
+        else:
+            pw = d_pw2[d_idx]
         fac = -0.5 * s_m[s_idx] * d_V[d_idx] * (s_p[s_idx] + pw - 2.0 * self.p_b) / s_rho[s_idx]  # Eq. (12)
         d_fx[d_idx] += fac * (DWI[0] + DWJ[0])
         d_fy[d_idx] += fac * (DWI[1] + DWJ[1])
@@ -350,15 +354,15 @@ class SolidWallPressure(Equation):
               \mathbf{a}_w) \cdot \sum_{f \in k} \rho_f (\mathbf{r}_w -
               \mathbf{r}_f) \bar W_{wf}}{\sum_{f \in k} \bar W_{wf}}
 
-    :math:`k` is the equation's sources, written to slot ``slot`` (``pw0``
-    or ``pw1``): one phase per slot (slot 0 liquid, 1 gas) with the
-    scheme's ``wall_pressure='per-phase'``, or both phases into slot 0 with
-    ``'shared'``.  Each neighbour enters the hydrostatic term with its own
-    density, so a wall in contact with both phases does not mix a
-    1000 : 1.29 density either way.  A wall particle with no neighbour
-    among the sources gets ``p_ref``.
-    :math:`\mathbf{a}_w` is the solid's acceleration (``abx, aby, abz``),
-    which lets the same wall carry a rigid body.
+    :math:`k` is the equation's sources, written to slot ``slot``: ``pw0``
+    (the liquid), ``pw1`` (the gas) or ``pw2`` (both phases, for the
+    scheme's ``wall_pressure`` choices ``'shared'`` and ``'larger'``, see
+    :class:`LargerWallPressure`).  Each neighbour enters the hydrostatic
+    term with its own density, so a wall in contact with both phases does
+    not mix a 1000 : 1.29 density.  A wall particle with no neighbour among
+    the sources gets ``p_ref``.  :math:`\mathbf{a}_w` is the solid's
+    acceleration (``abx, aby, abz``), which lets the same wall carry a
+    rigid body.
     """
 
     def __init__(self, dest, sources, slot=0, gx=0.0, gy=0.0, gz=0.0,
@@ -370,16 +374,20 @@ class SolidWallPressure(Equation):
         self.p_ref = p_ref
         super(SolidWallPressure, self).__init__(dest, sources)
 
-    def initialize(self, d_idx, d_pw0, d_pw1, d_wsum0, d_wsum1):
+    def initialize(self, d_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1,
+                   d_wsum2):
         if self.slot == 0:
             d_pw0[d_idx] = 0.0
             d_wsum0[d_idx] = 0.0
-        else:
+        elif self.slot == 1:
             d_pw1[d_idx] = 0.0
             d_wsum1[d_idx] = 0.0
+        else:
+            d_pw2[d_idx] = 0.0
+            d_wsum2[d_idx] = 0.0
 
-    def loop(self, d_idx, s_idx, d_pw0, d_pw1, d_wsum0, d_wsum1, d_abx, d_aby,
-             d_abz, s_p, s_rho, XIJ, WI, WJ):
+    def loop(self, d_idx, s_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1,
+             d_wsum2, d_abx, d_aby, d_abz, s_p, s_rho, XIJ, WI, WJ):
         w = 0.5 * (WI + WJ)
         gdotx = ((self.gx - d_abx[d_idx]) * XIJ[0] + (self.gy - d_aby[d_idx]) * XIJ[1]
                  + (self.gz - d_abz[d_idx]) * XIJ[2])
@@ -387,21 +395,53 @@ class SolidWallPressure(Equation):
         if self.slot == 0:
             d_pw0[d_idx] += val
             d_wsum0[d_idx] += w
-        else:
+        elif self.slot == 1:
             d_pw1[d_idx] += val
             d_wsum1[d_idx] += w
+        else:
+            d_pw2[d_idx] += val
+            d_wsum2[d_idx] += w
 
-    def post_loop(self, d_idx, d_pw0, d_pw1, d_wsum0, d_wsum1):
+    def post_loop(self, d_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1,
+                  d_wsum2):
         if self.slot == 0:
             if d_wsum0[d_idx] > 1e-12:
                 d_pw0[d_idx] /= d_wsum0[d_idx]
             else:
                 d_pw0[d_idx] = self.p_ref
-        else:
+        elif self.slot == 1:
             if d_wsum1[d_idx] > 1e-12:
                 d_pw1[d_idx] /= d_wsum1[d_idx]
             else:
                 d_pw1[d_idx] = self.p_ref
+        else:
+            if d_wsum2[d_idx] > 1e-12:
+                d_pw2[d_idx] /= d_wsum2[d_idx]
+            else:
+                d_pw2[d_idx] = self.p_ref
+
+
+class LargerWallPressure(Equation):
+    r"""**Wall pressure: the larger of a phase's own and both phases'** --
+    for the scheme's ``wall_pressure='larger'`` (the scenes' default).
+
+    .. math:: p_w^{(k)} \leftarrow \max\left(p_w^{(k)},\,
+              p_w^{(\mathrm{liquid+gas})}\right), \qquad k = 0, 1
+
+    with :math:`p_w^{(k)}` and :math:`p_w^{(\mathrm{liquid+gas})}` from
+    :class:`SolidWallPressure` (slots ``pw0, pw1`` and ``pw2``).  Not in
+    the paper, which does not say how its walls are made.  A gas particle
+    trapped between the liquid and the wall is then held back with at
+    least the pressure of the liquid around it, which pushes it (with the
+    gas's own wall pressure the liquid drove one through the dry wall);
+    and no phase is held back with less than its own pressure, so the
+    liquid's tension at a waterline does not pull the gas into a body (as
+    the shared pressure alone did at the cylinder's waterline).
+    """
+
+    def initialize(self, d_idx, d_pw0, d_pw1, d_pw2):
+        d_pw0[d_idx] = max(d_pw0[d_idx], d_pw2[d_idx])
+        d_pw1[d_idx] = max(d_pw1[d_idx], d_pw2[d_idx])
 
 
 class MonaghanArtificialViscosity(Equation):

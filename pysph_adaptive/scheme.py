@@ -28,8 +28,8 @@ MOMENTUM_PRESSURES = ('absolute', 'gauge')
 CROSS_PHASE_PRESSURES = ('signed', 'no-tension')
 
 #: The wall pressure each phase sees: extrapolated from that phase alone,
-#: or one wall pressure from both phases.
-WALL_PRESSURES = ('per-phase', 'shared')
+#: one wall pressure from both phases, or the larger of the two.
+WALL_PRESSURES = ('per-phase', 'shared', 'larger')
 
 #: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
 NEIGHBOUR_COUNTS = ('smooth', 'count')
@@ -41,13 +41,14 @@ FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
                'shx', 'shy', 'shz',
                'split_axis')
 #: Per-particle properties of a solid array.
-SOLID_PROPS = ('V', 'pw0', 'pw1', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
+SOLID_PROPS = ('V', 'pw0', 'pw1', 'pw2', 'wsum0', 'wsum1', 'wsum2', 'abx',
+               'aby', 'abz',
                'x0', 'y0', 'z0', 'u0', 'v0', 'w0', 'fx', 'fy', 'fz')
 FLUID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h', 'mu',
                 'ds_ref', 'split_axis', 'uid', 'pid', 'gid', 'tag',
                 # the last evaluation, so that a restart resumes exactly
                 'au', 'av', 'aw', 'arho', 'dt_adapt']
-SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'rho', 'h', 'V', 'pw0', 'pw1', 'abx',
+SOLID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'm', 'rho', 'h', 'V', 'pw0', 'pw1', 'pw2', 'abx',
                 'aby', 'abz', 'pid', 'gid', 'tag']
 
 
@@ -158,17 +159,25 @@ class YangKongScheme(Scheme):
         zero, :class:`~pysph_adaptive.equations.MomentumPressureNoTension`;
         the scenes' default).
     wall_pressure : str
-        ``'per-phase'`` (default here): each phase sees a wall pressure
-        extrapolated from its own particles alone
-        (:class:`~pysph_adaptive.equations.SolidWallPressure`, slot 0
-        liquid, 1 gas).  ``'shared'`` (the scenes' default): one wall
-        pressure extrapolated from the particles of every phase, the
-        pressure being continuous across the interface.  With
-        ``'per-phase'`` a gas particle trapped between the liquid and the
-        wall is pushed by the liquid's pressure and held back only by the
-        gas's, and can be driven through the wall (the dry wall's uniform
-        Level 2 run, docs/accuracy_cost.md); a wall touched by one phase
-        only gets the same pressure either way.
+        The wall pressure a phase sees
+        (:class:`~pysph_adaptive.equations.SolidWallPressure`; the paper
+        does not say how its walls are made):
+
+        * ``'per-phase'`` (default here): extrapolated from the phase's own
+          particles alone (slot ``pw0`` liquid, ``pw1`` gas).  A gas
+          particle trapped between the liquid and the wall is pushed by
+          the liquid's pressure and held back only by the gas's: in the
+          dry wall's uniform Level 2 run one was driven through the wall
+          (docs/parameters.md, "Walls").
+        * ``'shared'``: one pressure from the particles of both phases
+          (``pw2``).  It holds the trapped gas, but where the liquid is in
+          tension (a waterline) it holds the gas back with less than its
+          own pressure: at the cylinder's waterline a gas particle was
+          pulled into the body.
+        * ``'larger'`` (the scenes' default): the larger of the two for
+          each phase (:class:`~pysph_adaptive.equations.LargerWallPressure`).
+
+        A wall touched by one phase only gets the same pressure every way.
     neighbour_count : str
         ``'count'`` (default, the raw count as printed) or ``'smooth'``
         (kernel estimate of :math:`N_i`); see
@@ -332,6 +341,7 @@ class YangKongScheme(Scheme):
                            "%r" % (pa.name, mass))
                 pa.pw0[:] = self.p_ref
                 pa.pw1[:] = self.p_ref
+                pa.pw2[:] = self.p_ref
             else:
                 raise ValueError("particle array %r is neither a declared "
                                  "phase %s nor a declared solid %s"
@@ -339,10 +349,10 @@ class YangKongScheme(Scheme):
                                     self.effects.solid_names))
 
     def wall_slot(self, phase):
-        """Wall-pressure slot a phase reads (``pw0`` or ``pw1``): its own
-        with ``wall_pressure='per-phase'``, the shared slot 0 otherwise."""
-        return self.effects.slot(phase) if self.wall_pressure == 'per-phase' \
-            else 0
+        """Wall-pressure slot a phase reads: its own (``pw0`` liquid,
+        ``pw1`` gas), or with ``wall_pressure='shared'`` the slot of both
+        phases, ``pw2``."""
+        return 2 if self.wall_pressure == 'shared' else self.effects.slot(phase)
 
     def shifted_phases(self):
         """Phases whose particles are shifted (none if ``shift_coeff`` is 0)."""
@@ -360,19 +370,26 @@ class YangKongScheme(Scheme):
                     for f in fluids]
         groups = [Group(equations=eos, real=False, name='state_equation')]
 
-        if solids and self.wall_pressure == 'per-phase':
-            wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
-                                         gx=g[0], gy=g[1], gz=g[2],
-                                         p_ref=self.p_ref)
-                    for s in solids for f in fluids]
-        elif solids:
-            wall = [eq.SolidWallPressure(dest=s, sources=fluids, slot=0,
-                                         gx=g[0], gy=g[1], gz=g[2],
-                                         p_ref=self.p_ref)
-                    for s in solids]
         if solids:
+            wall = []
+            if self.wall_pressure != 'shared':      # each phase's own
+                wall += [eq.SolidWallPressure(dest=s, sources=[f],
+                                              slot=fx.slot(f), gx=g[0],
+                                              gy=g[1], gz=g[2],
+                                              p_ref=self.p_ref)
+                         for s in solids for f in fluids]
+            if self.wall_pressure != 'per-phase':   # both phases'
+                wall += [eq.SolidWallPressure(dest=s, sources=fluids,
+                                              slot=2, gx=g[0], gy=g[1],
+                                              gz=g[2], p_ref=self.p_ref)
+                         for s in solids]
             groups.append(Group(equations=wall, real=False,
                                 name='wall_pressure'))
+            if self.wall_pressure == 'larger':
+                groups.append(Group(
+                    equations=[eq.LargerWallPressure(dest=s, sources=None)
+                               for s in solids],
+                    real=False, name='larger_wall_pressure'))
 
         p_b = self.p_ref if self.momentum_pressure == 'gauge' else 0.0
         forces = []

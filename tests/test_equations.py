@@ -56,9 +56,10 @@ def test_no_tension_cross_phase_pressure(p_liquid):
 def _trapped_gas(wall_pressure, p_liquid=1e5, p_gas=1e4):
     """One gas particle in a pocket between the liquid and a wall (four
     layers), the liquid touching the wall on either side of it, as under
-    a spreading drop.  The scheme's own equations (pressure terms only).
-    Returns the gas particle's y-acceleration and the top wall row's
-    ``pw0``, ``pw1`` (x from -10 to 10 spacings)."""
+    a spreading drop or at a waterline.  The scheme's own equations
+    (pressure terms only).  Returns the gas particle's y-acceleration and
+    the top wall row's ``pw0, pw1, pw2`` after the evaluation (x from -10
+    to 10 spacings)."""
     from pysph.tools.sph_evaluator import SPHEvaluator
     from pysph_adaptive.scene import SceneEffects
     from pysph_adaptive.scheme import YangKongScheme, make_solid
@@ -85,37 +86,60 @@ def _trapped_gas(wall_pressure, p_liquid=1e5, p_gas=1e4):
     SPHEvaluator(arrays=arrays, equations=scheme.get_equations(), dim=2,
                  kernel=YangKongKernel(dim=2)).evaluate()
     # copies: the arrays' memory goes with them
-    return gas.av[0], wall.pw0[:21].copy(), wall.pw1[:21].copy()
+    return (gas.av[0], wall.pw0[:21].copy(), wall.pw1[:21].copy(),
+            wall.pw2[:21].copy())
 
 
-def test_shared_wall_pressure_holds_trapped_gas():
+def test_wall_pressure_holds_trapped_gas():
     """The liquid (100 kPa) pushes a gas particle (10 kPa) trapped in a
     pocket at the wall towards the wall.  Per phase, the wall holds the
-    gas back with the gas's own pressure only (every ``pw1`` is 10 kPa),
-    and the liquid's push wins by p_l / p_g.  Shared, the wall under the
-    pocket takes its pressure from both phases (mostly the liquid, which
-    touches it), and the gas is pushed into the wall with under a third
-    of the acceleration: measured 8.5e6 against 2.8e7 m/s^2."""
-    a_pp, pw0_pp, pw1_pp = _trapped_gas('per-phase')
-    a_sh, pw0_sh, pw1_sh = _trapped_gas('shared')
+    gas back with the gas's own pressure only (every ``pw1`` is 10 kPa)
+    and the liquid's push wins by p_l / p_g.  Shared (``pw2``), the wall
+    under the pocket takes its pressure from both phases, mostly the
+    liquid, which touches it, and the gas is pushed into the wall with
+    under a third of the acceleration (measured 8.5e6 against 2.8e7
+    m/s^2); 'larger' gives the gas the same, and the liquid its own."""
+    a_pp, pw0_pp, pw1_pp, _ = _trapped_gas('per-phase')
+    a_sh, _, _, pw2_sh = _trapped_gas('shared')
+    a_lg, pw0_lg, pw1_lg, pw2_lg = _trapped_gas('larger')
     assert np.allclose(pw1_pp, 1e4, rtol=1e-12)
     assert np.allclose(pw0_pp, 1e5, rtol=1e-12)
-    # shared: between the two phases' pressures under the pocket, lowest
+    # both phases': between their pressures under the pocket, lowest
     # right under it, the liquid's beyond the gas particle's reach
-    assert 1e4 < pw0_sh[10] < 1e5 and np.argmin(pw0_sh) == 10
-    assert np.allclose(pw0_sh[[0, 20]], 1e5, rtol=1e-12)
+    assert 1e4 < pw2_sh[10] < 1e5 and np.argmin(pw2_sh) == 10
+    assert np.allclose(pw2_sh[[0, 20]], 1e5, rtol=1e-12)
     assert a_pp < 0 and a_sh < 0
     assert abs(a_sh) < abs(a_pp) / 3.0
+    # larger: the gas reads the shared pressure, the liquid its own
+    assert np.array_equal(pw2_lg, pw2_sh)
+    assert np.array_equal(pw1_lg, pw2_sh)
+    assert np.array_equal(pw0_lg, pw0_pp)
+    assert a_lg == a_sh
 
 
-def test_shared_wall_pressure_at_equal_pressures():
+def test_larger_wall_pressure_in_liquid_tension():
+    """At a waterline the liquid can be in tension (here -20 kPa) next to
+    gas at 10 kPa.  Shared, the wall holds the gas back with less than its
+    own pressure (``pw2`` < 10 kPa under the pocket), so the liquid pulls
+    it towards the wall harder than per phase; 'larger' gives the gas its
+    own 10 kPa, exactly the per-phase force."""
+    a_pp, _, pw1_pp, _ = _trapped_gas('per-phase', p_liquid=-2e4)
+    a_sh, _, _, pw2_sh = _trapped_gas('shared', p_liquid=-2e4)
+    a_lg, _, pw1_lg, _ = _trapped_gas('larger', p_liquid=-2e4)
+    assert pw2_sh[10] < 1e4
+    assert a_sh < a_pp          # pulled into the wall harder
+    assert np.array_equal(pw1_lg, pw1_pp) and a_lg == a_pp
+
+
+@pytest.mark.parametrize('wall_pressure', ['shared', 'larger'])
+def test_wall_pressure_at_equal_pressures(wall_pressure):
     """With the same pressure in both phases (20 kPa) the wall pressure
-    is that pressure either way, and so is the gas particle's force."""
-    a_pp, pw0_pp, pw1_pp = _trapped_gas('per-phase', p_liquid=2e4,
-                                        p_gas=2e4)
-    a_sh, pw0_sh, _ = _trapped_gas('shared', p_liquid=2e4, p_gas=2e4)
-    assert np.allclose(pw0_sh, 2e4, rtol=1e-12)
+    is that pressure every way, and so is the gas particle's force."""
+    a_pp, pw0_pp, pw1_pp, _ = _trapped_gas('per-phase', p_liquid=2e4,
+                                           p_gas=2e4)
+    a, pw0, pw1, pw2 = _trapped_gas(wall_pressure, p_liquid=2e4, p_gas=2e4)
+    assert np.allclose(pw2, 2e4, rtol=1e-12)
     assert np.allclose(pw0_pp, 2e4, rtol=1e-12)
     # the wall row beyond the gas particle's reach has no gas: p_ref
     assert np.allclose(pw1_pp[[0, 20]], 1e4, rtol=1e-12)
-    assert np.isclose(a_sh, a_pp, rtol=1e-10, atol=1e-6 * abs(a_pp) + 1.0)
+    assert np.isclose(a, a_pp, rtol=1e-10, atol=1e-6 * abs(a_pp) + 1.0)

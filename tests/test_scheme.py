@@ -194,11 +194,12 @@ def test_smooth_neighbour_count_is_its_own_equation():
     assert not any(isinstance(e, eq.NeighbourCount) for e in eqs)
 
 
-@pytest.mark.parametrize('wall_pressure', ['per-phase', 'shared'])
+@pytest.mark.parametrize('wall_pressure', ['per-phase', 'shared', 'larger'])
 def test_wall_pressure_wiring(wall_pressure):
     """Per phase: one wall-pressure equation per phase, each phase reading
-    its own slot.  Shared: one equation from both phases into slot 0,
-    which every phase (and the body's reaction) reads."""
+    its own slot.  Shared: one equation from both phases into slot 2,
+    which every phase (and the body's reaction) reads.  Larger: both, then
+    the larger of each phase's own and the shared one, in the own slots."""
     fx = SceneEffects(solids={'wall': 'fixed', 'body': 'rigid'})
     props = {'liquid': default_liquid(), 'gas': default_gas()}
     scheme = YangKongScheme(effects=fx, phase_props=props,
@@ -206,17 +207,27 @@ def test_wall_pressure_wiring(wall_pressure):
     eqs = all_equations(scheme)
     wall = sorted((e.dest, tuple(e.sources), e.slot) for e in eqs
                   if isinstance(e, eq.SolidWallPressure))
+    larger = sorted(e.dest for e in eqs
+                    if isinstance(e, eq.LargerWallPressure))
     reads = sorted((e.dest, e.slot) for e in eqs
                    if isinstance(e, eq.MomentumPressureSolid))
     body = sorted((tuple(e.sources), e.slot) for e in eqs
                   if isinstance(e, eq.FluidPressureForceOnSolid))
-    if wall_pressure == 'per-phase':
-        assert wall == [(s, (f,), k) for s in ('body', 'wall')
-                        for f, k in (('gas', 1), ('liquid', 0))]
+    own = [(s, (f,), k) for s in ('body', 'wall')
+           for f, k in (('gas', 1), ('liquid', 0))]
+    both = [('body', ('liquid', 'gas'), 2), ('wall', ('liquid', 'gas'), 2)]
+    if wall_pressure == 'shared':
+        assert wall == both and larger == []
+        assert reads == [('gas', 2), ('liquid', 2)]
+        assert body == [(('gas',), 2), (('liquid',), 2)]
+    else:
+        assert wall == (own if wall_pressure == 'per-phase' else
+                        sorted(own + both))
+        assert larger == ([] if wall_pressure == 'per-phase' else
+                          ['body', 'wall'])
         assert reads == [('gas', 1), ('liquid', 0)]
         assert body == [(('gas',), 1), (('liquid',), 0)]
-    else:
-        assert wall == [('body', ('liquid', 'gas'), 0),
-                        ('wall', ('liquid', 'gas'), 0)]
-        assert reads == [('gas', 0), ('liquid', 0)]
-        assert body == [(('gas',), 0), (('liquid',), 0)]
+    names = [g.name for g in scheme.get_equations()]
+    if larger:      # after the wall pressures, before the forces
+        assert names.index('larger_wall_pressure') == \
+            names.index('wall_pressure') + 1 < names.index('forces')
