@@ -157,16 +157,16 @@ def test_dry_wall_holds_trapped_gas(run, tmp_path):
     spreading drop and the wall is squeezed by the liquid.  With the
     per-phase wall pressure the liquid drives it through the four wall
     layers and the monitors stop the run at 0.190 ms (step 5,857, gas at
-    302 m/s below the wall; docs/accuracy_cost.md); with the shared wall
-    pressure, the default, no gas particle gets into the wall and the run
-    ends at 0.25 ms."""
+    302 m/s below the wall; docs/accuracy_cost.md); with the larger of
+    each phase's own and both phases' wall pressure, the default, no gas
+    particle gets into the wall and the run ends at 0.25 ms."""
     from drop_impact_dry import DropImpactDry
     from pysph_adaptive.drop_impact import D
     cls = type('SmallDropImpactDry', (DropImpactDry,),
                dict(width=8 * D, height=4 * D))
     app = run(cls(fname='dry'), tmp_path, '--openmp', '--no-adaptive',
               '--level', 2, '--tf', 0.25e-3, '--pfreq', 500,
-              '--monitor-every', 200, '--wall-pressure', 'shared')
+              '--monitor-every', 200, '--wall-pressure', 'larger')
     assert app.solver.t >= 0.25e-3 * (1 - 1e-9)
     for f in get_files(str(tmp_path), 'dry'):
         assert load(f)['arrays']['gas'].get('y').min() > 0.0, f
