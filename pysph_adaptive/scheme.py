@@ -348,11 +348,18 @@ class YangKongScheme(Scheme):
                                  % (pa.name, self.effects.phases,
                                     self.effects.solid_names))
 
+    def wall_pressure_mode(self):
+        """``wall_pressure`` as compiled: with one phase every choice is
+        ``'per-phase'`` (there is no other phase to take a pressure from)."""
+        return self.wall_pressure if len(self.effects.phases) > 1 \
+            else 'per-phase'
+
     def wall_slot(self, phase):
         """Wall-pressure slot a phase reads: its own (``pw0`` liquid,
         ``pw1`` gas), or with ``wall_pressure='shared'`` the slot of both
         phases, ``pw2``."""
-        return 2 if self.wall_pressure == 'shared' else self.effects.slot(phase)
+        return 2 if self.wall_pressure_mode() == 'shared' \
+            else self.effects.slot(phase)
 
     def shifted_phases(self):
         """Phases whose particles are shifted (none if ``shift_coeff`` is 0)."""
@@ -371,21 +378,22 @@ class YangKongScheme(Scheme):
         groups = [Group(equations=eos, real=False, name='state_equation')]
 
         if solids:
+            mode = self.wall_pressure_mode()
             wall = []
-            if self.wall_pressure != 'shared':      # each phase's own
+            if mode != 'shared':                    # each phase's own
                 wall += [eq.SolidWallPressure(dest=s, sources=[f],
                                               slot=fx.slot(f), gx=g[0],
                                               gy=g[1], gz=g[2],
                                               p_ref=self.p_ref)
                          for s in solids for f in fluids]
-            if self.wall_pressure != 'per-phase':   # both phases'
+            if mode != 'per-phase':                 # both phases'
                 wall += [eq.SolidWallPressure(dest=s, sources=fluids,
                                               slot=2, gx=g[0], gy=g[1],
                                               gz=g[2], p_ref=self.p_ref)
                          for s in solids]
             groups.append(Group(equations=wall, real=False,
                                 name='wall_pressure'))
-            if self.wall_pressure == 'larger':
+            if mode == 'larger':
                 groups.append(Group(
                     equations=[eq.LargerWallPressure(dest=s, sources=None)
                                for s in solids],

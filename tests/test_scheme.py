@@ -231,3 +231,19 @@ def test_wall_pressure_wiring(wall_pressure):
     if larger:      # after the wall pressures, before the forces
         assert names.index('larger_wall_pressure') == \
             names.index('wall_pressure') + 1 < names.index('forces')
+
+
+@pytest.mark.parametrize('wall_pressure', ['shared', 'larger'])
+def test_one_phase_wall_pressure_is_per_phase(wall_pressure):
+    """With one phase there is no other to take a wall pressure from:
+    every choice compiles the per-phase equations only."""
+    fx = SceneEffects(phases=('liquid',), solids={'wall': 'fixed'})
+    scheme = YangKongScheme(effects=fx, phase_props={
+        'liquid': default_liquid()}, wall_pressure=wall_pressure)
+    eqs = all_equations(scheme)
+    assert [(e.dest, tuple(e.sources), e.slot) for e in eqs
+            if isinstance(e, eq.SolidWallPressure)] == [('wall', ('liquid',),
+                                                          0)]
+    assert not any(isinstance(e, eq.LargerWallPressure) for e in eqs)
+    assert [e.slot for e in eqs
+            if isinstance(e, eq.MomentumPressureSolid)] == [0]
