@@ -336,12 +336,12 @@ def dry_scene(size):
     the three drops of Figs. 13-15 (the text does not say); one drop
     here, the scene's default.
 
-    Until the wall pressure was shared by both phases (``--wall-pressure
-    shared``, the default since 2026-12-17) the quick size ended at
-    0.175 ms: with the per-phase wall pressure, uniform Level 2, the
-    reference, was stopped by the monitors at 0.190 ms, a gas particle
-    trapped between the spreading drop and the wall having been driven
-    through the wall (docs/accuracy_cost.md)."""
+    Until the wall pressure took both phases into account
+    (``--wall-pressure larger``, the default since 2026-12-17) the quick
+    size ended at 0.175 ms: with the per-phase wall pressure, uniform
+    Level 2, the reference, was stopped by the monitors at 0.190 ms, a gas
+    particle trapped between the spreading drop and the wall having been
+    driven through the wall (docs/accuracy_cost.md)."""
     from pysph_adaptive.drop_impact import D
     return drop_scene(size, 'drop_impact_dry', 'DropImpactDry', 4 * D,
                       paper_tf=1.5e-3, quick_outputs=10)
