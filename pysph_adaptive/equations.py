@@ -251,8 +251,9 @@ class MomentumPressureSolid(Equation):
 
     :math:`m_w/\rho_w = V_w`; :math:`p_w^{(k)}` is the wall pressure
     extrapolated from phase :math:`k` of the destination
-    (:class:`SolidWallPressure`, :class:`LargerWallPressure`), held in
-    ``pw0`` (liquid), ``pw1`` (gas) or ``pw2`` (both phases).
+    (:class:`SolidWallPressure`, :class:`BothPhasesWallPressure`,
+    :class:`LargerWallPressure`), held in ``pw0`` (liquid), ``pw1`` (gas)
+    or ``pw2`` (both phases).
     ``p_b`` is subtracted from both pressures as in
     :class:`MomentumPressure`.
     """
@@ -354,15 +355,13 @@ class SolidWallPressure(Equation):
               \mathbf{a}_w) \cdot \sum_{f \in k} \rho_f (\mathbf{r}_w -
               \mathbf{r}_f) \bar W_{wf}}{\sum_{f \in k} \bar W_{wf}}
 
-    :math:`k` is the equation's sources, written to slot ``slot``: ``pw0``
-    (the liquid), ``pw1`` (the gas) or ``pw2`` (both phases, for the
-    scheme's ``wall_pressure`` choices ``'shared'`` and ``'larger'``, see
-    :class:`LargerWallPressure`).  Each neighbour enters the hydrostatic
-    term with its own density, so a wall in contact with both phases does
-    not mix a 1000 : 1.29 density.  A wall particle with no neighbour among
-    the sources gets ``p_ref``.  :math:`\mathbf{a}_w` is the solid's
-    acceleration (``abx, aby, abz``), which lets the same wall carry a
-    rigid body.
+    Each phase gets its own wall pressure (slot 0 liquid, 1 gas), so a wall
+    in contact with both does not feel a 1000 : 1.29 density mix; the
+    weights :math:`\sum_{f \in k} \bar W_{wf}` stay in ``wsum0, wsum1``
+    for :class:`BothPhasesWallPressure`.  A wall particle with no
+    neighbour of the phase gets ``p_ref``.
+    :math:`\mathbf{a}_w` is the solid's acceleration (``abx, aby, abz``),
+    which lets the same wall carry a rigid body.
     """
 
     def __init__(self, dest, sources, slot=0, gx=0.0, gy=0.0, gz=0.0,
@@ -374,20 +373,16 @@ class SolidWallPressure(Equation):
         self.p_ref = p_ref
         super(SolidWallPressure, self).__init__(dest, sources)
 
-    def initialize(self, d_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1,
-                   d_wsum2):
+    def initialize(self, d_idx, d_pw0, d_pw1, d_wsum0, d_wsum1):
         if self.slot == 0:
             d_pw0[d_idx] = 0.0
             d_wsum0[d_idx] = 0.0
-        elif self.slot == 1:
+        else:
             d_pw1[d_idx] = 0.0
             d_wsum1[d_idx] = 0.0
-        else:
-            d_pw2[d_idx] = 0.0
-            d_wsum2[d_idx] = 0.0
 
-    def loop(self, d_idx, s_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1,
-             d_wsum2, d_abx, d_aby, d_abz, s_p, s_rho, XIJ, WI, WJ):
+    def loop(self, d_idx, s_idx, d_pw0, d_pw1, d_wsum0, d_wsum1, d_abx, d_aby,
+             d_abz, s_p, s_rho, XIJ, WI, WJ):
         w = 0.5 * (WI + WJ)
         gdotx = ((self.gx - d_abx[d_idx]) * XIJ[0] + (self.gy - d_aby[d_idx]) * XIJ[1]
                  + (self.gz - d_abz[d_idx]) * XIJ[2])
@@ -395,30 +390,48 @@ class SolidWallPressure(Equation):
         if self.slot == 0:
             d_pw0[d_idx] += val
             d_wsum0[d_idx] += w
-        elif self.slot == 1:
+        else:
             d_pw1[d_idx] += val
             d_wsum1[d_idx] += w
-        else:
-            d_pw2[d_idx] += val
-            d_wsum2[d_idx] += w
 
-    def post_loop(self, d_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1,
-                  d_wsum2):
+    def post_loop(self, d_idx, d_pw0, d_pw1, d_wsum0, d_wsum1):
         if self.slot == 0:
             if d_wsum0[d_idx] > 1e-12:
                 d_pw0[d_idx] /= d_wsum0[d_idx]
             else:
                 d_pw0[d_idx] = self.p_ref
-        elif self.slot == 1:
+        else:
             if d_wsum1[d_idx] > 1e-12:
                 d_pw1[d_idx] /= d_wsum1[d_idx]
             else:
                 d_pw1[d_idx] = self.p_ref
+
+
+class BothPhasesWallPressure(Equation):
+    r"""**Wall pressure from both phases**, for the scheme's
+    ``wall_pressure`` choices ``'shared'`` and ``'larger'`` -- the
+    [Adami2012]_ extrapolation of :class:`SolidWallPressure` over the
+    particles of both phases, put together from the two phases' sums:
+
+    .. math:: p_w^{(\mathrm{both})} = \frac{p_w^{(0)} \sum_{f \in 0}
+              \bar W_{wf} + p_w^{(1)} \sum_{f \in 1} \bar W_{wf}}
+              {\sum_{f \in 0} \bar W_{wf} + \sum_{f \in 1} \bar W_{wf}}
+
+    in ``pw2`` (``p_ref`` with no fluid neighbour), so the fluid
+    neighbours are summed once, not once per phase and again for both.
+    """
+
+    def __init__(self, dest, sources=None, p_ref=0.0):
+        self.p_ref = p_ref
+        super(BothPhasesWallPressure, self).__init__(dest, sources)
+
+    def initialize(self, d_idx, d_pw0, d_pw1, d_pw2, d_wsum0, d_wsum1):
+        wsum = d_wsum0[d_idx] + d_wsum1[d_idx]
+        if wsum > 1e-12:
+            d_pw2[d_idx] = (d_pw0[d_idx] * d_wsum0[d_idx]
+                            + d_pw1[d_idx] * d_wsum1[d_idx]) / wsum
         else:
-            if d_wsum2[d_idx] > 1e-12:
-                d_pw2[d_idx] /= d_wsum2[d_idx]
-            else:
-                d_pw2[d_idx] = self.p_ref
+            d_pw2[d_idx] = self.p_ref
 
 
 class LargerWallPressure(Equation):
@@ -426,17 +439,18 @@ class LargerWallPressure(Equation):
     for the scheme's ``wall_pressure='larger'`` (the scenes' default).
 
     .. math:: p_w^{(k)} \leftarrow \max\left(p_w^{(k)},\,
-              p_w^{(\mathrm{liquid+gas})}\right), \qquad k = 0, 1
+              p_w^{(\mathrm{both})}\right), \qquad k = 0, 1
 
-    with :math:`p_w^{(k)}` and :math:`p_w^{(\mathrm{liquid+gas})}` from
-    :class:`SolidWallPressure` (slots ``pw0, pw1`` and ``pw2``).  Not in
-    the paper, which does not say how its walls are made.  A gas particle
-    trapped between the liquid and the wall is then held back with at
-    least the pressure of the liquid around it, which pushes it (with the
-    gas's own wall pressure the liquid drove one through the dry wall);
-    and no phase is held back with less than its own pressure, so the
-    liquid's tension at a waterline does not pull the gas into a body (as
-    the shared pressure alone did at the cylinder's waterline).
+    with :math:`p_w^{(k)}` from :class:`SolidWallPressure` (``pw0, pw1``)
+    and :math:`p_w^{(\mathrm{both})}` from :class:`BothPhasesWallPressure`
+    (``pw2``).  Not in the paper, which does not say how its walls are
+    made.  A gas particle trapped between the liquid and the wall is then
+    held back with at least the pressure of the liquid around it, which
+    pushes it (with the gas's own wall pressure the liquid drove one
+    through the dry wall); and no phase is held back with less than its
+    own pressure, so the liquid's tension at a waterline does not pull the
+    gas into a body (as the shared pressure alone did at the cylinder's
+    waterline).
     """
 
     def initialize(self, d_idx, d_pw0, d_pw1, d_pw2):

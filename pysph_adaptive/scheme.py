@@ -41,8 +41,7 @@ FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
                'shx', 'shy', 'shz',
                'split_axis')
 #: Per-particle properties of a solid array.
-SOLID_PROPS = ('V', 'pw0', 'pw1', 'pw2', 'wsum0', 'wsum1', 'wsum2', 'abx',
-               'aby', 'abz',
+SOLID_PROPS = ('V', 'pw0', 'pw1', 'pw2', 'wsum0', 'wsum1', 'abx', 'aby', 'abz',
                'x0', 'y0', 'z0', 'u0', 'v0', 'w0', 'fx', 'fy', 'fz')
 FLUID_OUTPUT = ['x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h', 'mu',
                 'ds_ref', 'split_axis', 'uid', 'pid', 'gid', 'tag',
@@ -378,26 +377,21 @@ class YangKongScheme(Scheme):
         groups = [Group(equations=eos, real=False, name='state_equation')]
 
         if solids:
-            mode = self.wall_pressure_mode()
-            wall = []
-            if mode != 'shared':                    # each phase's own
-                wall += [eq.SolidWallPressure(dest=s, sources=[f],
-                                              slot=fx.slot(f), gx=g[0],
-                                              gy=g[1], gz=g[2],
-                                              p_ref=self.p_ref)
-                         for s in solids for f in fluids]
-            if mode != 'per-phase':                 # both phases'
-                wall += [eq.SolidWallPressure(dest=s, sources=fluids,
-                                              slot=2, gx=g[0], gy=g[1],
-                                              gz=g[2], p_ref=self.p_ref)
-                         for s in solids]
+            wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
+                                         gx=g[0], gy=g[1], gz=g[2],
+                                         p_ref=self.p_ref)
+                    for s in solids for f in fluids]
             groups.append(Group(equations=wall, real=False,
                                 name='wall_pressure'))
-            if mode == 'larger':
-                groups.append(Group(
-                    equations=[eq.LargerWallPressure(dest=s, sources=None)
-                               for s in solids],
-                    real=False, name='larger_wall_pressure'))
+            mode = self.wall_pressure_mode()
+            if mode != 'per-phase':
+                both = [eq.BothPhasesWallPressure(dest=s, p_ref=self.p_ref)
+                        for s in solids]
+                if mode == 'larger':
+                    both += [eq.LargerWallPressure(dest=s, sources=None)
+                             for s in solids]
+                groups.append(Group(equations=both, real=False,
+                                    name='both_phases_wall_pressure'))
 
         p_b = self.p_ref if self.momentum_pressure == 'gauge' else 0.0
         forces = []

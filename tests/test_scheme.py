@@ -196,10 +196,11 @@ def test_smooth_neighbour_count_is_its_own_equation():
 
 @pytest.mark.parametrize('wall_pressure', ['per-phase', 'shared', 'larger'])
 def test_wall_pressure_wiring(wall_pressure):
-    """Per phase: one wall-pressure equation per phase, each phase reading
-    its own slot.  Shared: one equation from both phases into slot 2,
-    which every phase (and the body's reaction) reads.  Larger: both, then
-    the larger of each phase's own and the shared one, in the own slots."""
+    """Every choice sums each phase's wall pressure once (slots 0, 1).
+    Per phase: each phase reads its own.  Shared: both phases' pressure is
+    put together from those sums into slot 2, which every phase (and the
+    body's reaction) reads.  Larger: the same, then each phase's own slot
+    takes the larger of its own and slot 2."""
     fx = SceneEffects(solids={'wall': 'fixed', 'body': 'rigid'})
     props = {'liquid': default_liquid(), 'gas': default_gas()}
     scheme = YangKongScheme(effects=fx, phase_props=props,
@@ -207,30 +208,35 @@ def test_wall_pressure_wiring(wall_pressure):
     eqs = all_equations(scheme)
     wall = sorted((e.dest, tuple(e.sources), e.slot) for e in eqs
                   if isinstance(e, eq.SolidWallPressure))
+    both = sorted(e.dest for e in eqs
+                  if isinstance(e, eq.BothPhasesWallPressure))
     larger = sorted(e.dest for e in eqs
                     if isinstance(e, eq.LargerWallPressure))
     reads = sorted((e.dest, e.slot) for e in eqs
                    if isinstance(e, eq.MomentumPressureSolid))
     body = sorted((tuple(e.sources), e.slot) for e in eqs
                   if isinstance(e, eq.FluidPressureForceOnSolid))
-    own = [(s, (f,), k) for s in ('body', 'wall')
-           for f, k in (('gas', 1), ('liquid', 0))]
-    both = [('body', ('liquid', 'gas'), 2), ('wall', ('liquid', 'gas'), 2)]
+    assert wall == [(s, (f,), k) for s in ('body', 'wall')
+                    for f, k in (('gas', 1), ('liquid', 0))]
+    solids = ['body', 'wall']
+    assert both == ([] if wall_pressure == 'per-phase' else solids)
+    assert larger == (solids if wall_pressure == 'larger' else [])
     if wall_pressure == 'shared':
-        assert wall == both and larger == []
         assert reads == [('gas', 2), ('liquid', 2)]
         assert body == [(('gas',), 2), (('liquid',), 2)]
     else:
-        assert wall == (own if wall_pressure == 'per-phase' else
-                        sorted(own + both))
-        assert larger == ([] if wall_pressure == 'per-phase' else
-                          ['body', 'wall'])
         assert reads == [('gas', 1), ('liquid', 0)]
         assert body == [(('gas',), 1), (('liquid',), 0)]
-    names = [g.name for g in scheme.get_equations()]
-    if larger:      # after the wall pressures, before the forces
-        assert names.index('larger_wall_pressure') == \
-            names.index('wall_pressure') + 1 < names.index('forces')
+    groups = scheme.get_equations()
+    names = [g.name for g in groups]
+    if both:        # after the wall pressures, before the forces
+        k = names.index('both_phases_wall_pressure')
+        assert k == names.index('wall_pressure') + 1 < names.index('forces')
+        # both phases' pressure before the larger of the two
+        kinds = [type(e) for e in groups[k].equations]
+        assert kinds.index(eq.BothPhasesWallPressure) == 0
+        if larger:
+            assert kinds[-1] is eq.LargerWallPressure
 
 
 @pytest.mark.parametrize('wall_pressure', ['shared', 'larger'])
@@ -244,6 +250,7 @@ def test_one_phase_wall_pressure_is_per_phase(wall_pressure):
     assert [(e.dest, tuple(e.sources), e.slot) for e in eqs
             if isinstance(e, eq.SolidWallPressure)] == [('wall', ('liquid',),
                                                           0)]
-    assert not any(isinstance(e, eq.LargerWallPressure) for e in eqs)
+    assert not any(isinstance(e, (eq.BothPhasesWallPressure,
+                                  eq.LargerWallPressure)) for e in eqs)
     assert [e.slot for e in eqs
             if isinstance(e, eq.MomentumPressureSolid)] == [0]
