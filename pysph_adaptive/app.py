@@ -204,6 +204,15 @@ class TwoPhaseApplication(Application):
                            '(PySPH\'s LinkedListNNPS, cells of the coarsest '
                            'support).  The same neighbours either way '
                            '(default %(default)s).')
+        group.add_argument('--nnps-cell-rule', choices=('cost', 'divide'),
+                           default='cost', dest='nnps_cell_rule',
+                           help='How --nnps-cells fine sizes its cells: '
+                           'cost (the size of least modelled query cost '
+                           'over the particles\' h, between the coarsest '
+                           'support / 8 and the coarsest support) or divide '
+                           '(the coarsest support divided by floor(h_max / '
+                           'h_min), at most 8).  The same neighbours either '
+                           'way (default %(default)s).')
         group.add_argument('--output-at-times', default='',
                            dest='output_at_times', metavar='T1,T2,...',
                            help='Also write output at these times (s).')
@@ -581,7 +590,8 @@ class TwoPhaseApplication(Application):
             dim=self.solver.dim, particles=self.particles,
             radius_scale=self.solver.kernel.radius_scale,
             domain=self.domain, fixed_h=self.solver.fixed_h or o.fixed_h,
-            cache=o.cache_nnps, sort_gids=o.sort_gids)
+            cache=o.cache_nnps, sort_gids=o.sort_gids,
+            cell_rule=o.nnps_cell_rule)
 
     # -- results ----------------------------------------------------------
     def measure(self, arrays, t):

@@ -155,6 +155,47 @@ cdef inline void _line_max(double* src, double* dst, long base, long stride,
         dst[base + i * stride] = v if v > pre[i + 2 * R] else pre[i + 2 * R]
 
 
+#: How the cell size is chosen (module docstring).
+CELL_RULES = ('cost', 'divide')
+#: Bins of the h histogram of ``FineCellNNPS.cheapest_cell``.
+cdef enum:
+    HIST_BINS = 48
+#: The query cost model: a cell visit costs ``CELL_VISIT`` candidates'
+#: distance tests, and a particle has ``H_OVER_DX ** dim`` source particles
+#: per (its own h)^dim of area, as at the scenes' h = 1.5 dx (measured:
+#: ``benchmarks/query_cost.py --cells``).
+cdef double CELL_VISIT = 8.0
+cdef double H_OVER_DX = 1.5
+#: A cell smaller than the coarsest support is taken only if modelled at
+#: least this much cheaper.
+cdef double CHOICE_MARGIN = 0.02
+#: The choice is made again after this many domain updates, or when the
+#: smallest or largest h has moved by more than CHOICE_DRIFT.
+cdef int CHOICE_EVERY = 20
+cdef double CHOICE_DRIFT = 0.01
+#: Candidate cells are this much larger than a bin edge's support, so that
+#: h creeping up between choices does not lengthen a reach.
+cdef double CHOICE_SLACK = 0.01
+
+
+cdef inline double query_cost(double h, double rs, double cell,
+                              int dim) noexcept nogil:
+    """Modelled cost of one query of a particle of smoothing length ``h``
+    (support ``rs * h``) with cells of side ``cell``: the (2k + 1)^dim
+    cells visited, k = ceil(rs h / cell), each a visit plus its
+    candidates, the particles of spacing h / H_OVER_DX in it."""
+    cdef int k = <int>ceil(rs * h / cell)
+    cdef double blk = 2 * k + 1, per = cell * H_OVER_DX / h
+    cdef double visits = blk, cand = per
+    if dim > 1:
+        visits *= blk
+        cand *= per
+    if dim > 2:
+        visits *= blk
+        cand *= per
+    return visits * (CELL_VISIT + cand)
+
+
 cdef class FineCellNNPS(LinkedListNNPS):
     """Linked-list search with cells sized by the finest particle and a
     per-cell maximum h (module docstring)."""
@@ -167,6 +208,11 @@ cdef class FineCellNNPS(LinkedListNNPS):
     cdef public int max_divisions    # most cells per side of PySPH's cell
     cdef public int divisions        # cells per side of PySPH's cell, now
     cdef public double divided_cell  # the cell size set by the last update
+    cdef public str cell_rule        # 'cost' or 'divide' (module docstring)
+    cdef public double fixed_cell    # > 0: cells of this size (benchmarks)
+    cdef public double chosen_lo, chosen_hi   # h range at the last choice
+    cdef public int since_choice     # domain updates since the last choice
+    cdef public double chosen_ratio  # the last choice / its coarse cell
     cdef DoubleArray cur_hmax, cur_window
     cdef IntArray cur_table
     cdef double cur_src_hmax
@@ -174,11 +220,19 @@ cdef class FineCellNNPS(LinkedListNNPS):
     def __init__(self, int dim, list particles, double radius_scale=2.0,
                  int ghost_layers=1, domain=None, bint fixed_h=False,
                  bint cache=False, bint sort_gids=False,
-                 int max_divisions=8):
+                 int max_divisions=8, str cell_rule='cost',
+                 double fixed_cell=0.0):
         if not max_divisions >= 1:
             raise ValueError('max_divisions must be >= 1, got %r'
                              % max_divisions)
+        if cell_rule not in CELL_RULES:
+            raise ValueError('cell_rule must be one of %s, got %r'
+                             % (', '.join(CELL_RULES), cell_rule))
         self.max_divisions = max_divisions
+        self.cell_rule = cell_rule
+        self.fixed_cell = fixed_cell
+        self.chosen_ratio = -1.0
+        self.since_choice = 0
         self.divisions = 1
         self.divided_cell = -1.0
         self.cell_hmaxs = [DoubleArray() for i in range(len(particles))]
@@ -197,15 +251,122 @@ cdef class FineCellNNPS(LinkedListNNPS):
         # update (cells already divided), it keeps them.
         manager = self.domain.manager
         cdef double coarse = manager.cell_size
+        cdef double cell
         cdef int n = 1
         if coarse != self.divided_cell:
-            if manager.hmin > 0:
-                n = <int>(coarse / manager.hmin)
-            n = max(1, min(n, self.max_divisions))
-            self.divisions = n
-            self.divided_cell = coarse / n
-            manager.set_cell_size(self.divided_cell)
+            if self.fixed_cell > 0:
+                cell = self.fixed_cell
+            elif self.cell_rule == 'cost':
+                cell = self._cost_rule_cell(coarse)
+            else:
+                if manager.hmin > 0:
+                    n = <int>(coarse / manager.hmin)
+                n = max(1, min(n, self.max_divisions))
+                cell = coarse / n
+            self.divisions = max(1, <int>(coarse / cell + 0.5))
+            self.divided_cell = cell
+            manager.set_cell_size(cell)
         LinkedListNNPS.update(self)
+
+    cdef double _cost_rule_cell(self, double coarse):
+        """The cell of the cost rule: the last choice, as a fraction of
+        the coarsest support, while the h range (each array's h.minimum /
+        maximum, just updated by the domain manager) stays within
+        ``CHOICE_DRIFT`` of the range it was chosen for, for at most
+        ``CHOICE_EVERY`` domain updates; else a new choice
+        (``cheapest_cell``)."""
+        cdef double lo = 1e300, hi = 0.0
+        cdef NNPSParticleArrayWrapper pa
+        for pa in self.pa_wrappers:
+            if pa.h.length == 0:
+                continue
+            if pa.h.minimum < lo:
+                lo = pa.h.minimum
+            if pa.h.maximum > hi:
+                hi = pa.h.maximum
+        self.since_choice += 1
+        if (self.chosen_ratio > 0 and self.since_choice < CHOICE_EVERY and
+                abs(lo - self.chosen_lo) <= CHOICE_DRIFT * self.chosen_lo and
+                abs(hi - self.chosen_hi) <= CHOICE_DRIFT * self.chosen_hi):
+            return self.chosen_ratio * coarse
+        cdef double cell = self.cheapest_cell(coarse)
+        self.chosen_ratio = cell / coarse
+        self.chosen_lo, self.chosen_hi = lo, hi
+        self.since_choice = 0
+        return cell
+
+    @cython.boundscheck(False)
+    @cython.wraparound(False)
+    @cython.cdivision(True)
+    cpdef double cheapest_cell(self, double coarse):
+        """The cell size in [coarse / max_divisions, coarse] of least
+        modelled query cost (module docstring, ``query_cost``) over the
+        particles of every array, ghosts included, from a histogram of
+        their h in ``HIST_BINS`` equal bins, each bin's particles taken at
+        the bin's upper edge.  The cost only jumps where some particle's
+        reach in cells does and rises with the cell between jumps, so the
+        candidates are ``radius_scale * edge / k`` (times 1 +
+        ``CHOICE_SLACK``) for each occupied bin's upper edge and k = 1 ..
+        max_divisions, and the coarsest support itself, which is kept
+        unless another is ``CHOICE_MARGIN`` cheaper."""
+        cdef double rs = self.radius_scale
+        cdef double lo = 1e300, hi = 0.0, width, edge, cell, cost
+        cdef double best = coarse, best_cost = -1.0
+        cdef double smallest = coarse / self.max_divisions
+        cdef long counts[HIST_BINS]
+        cdef double edges[HIST_BINS]
+        cdef int occupied[HIST_BINS]
+        cdef int n_occ = 0, b, k, o
+        cdef long i, np_
+        cdef double* h
+        cdef NNPSParticleArrayWrapper pa
+        for pa in self.pa_wrappers:
+            h = pa.h.data
+            np_ = pa.h.length
+            for i in range(np_):
+                if h[i] < lo:
+                    lo = h[i]
+                if h[i] > hi:
+                    hi = h[i]
+        if not hi > lo * (1.0 + 1e-9):
+            return coarse
+        width = (hi - lo) / HIST_BINS
+        for b in range(HIST_BINS):
+            counts[b] = 0
+        for pa in self.pa_wrappers:
+            h = pa.h.data
+            np_ = pa.h.length
+            for i in range(np_):
+                b = <int>((h[i] - lo) / width)
+                if b >= HIST_BINS:
+                    b = HIST_BINS - 1
+                counts[b] += 1
+        for b in range(HIST_BINS):
+            if counts[b] > 0:
+                occupied[n_occ] = b
+                edges[n_occ] = hi if b == HIST_BINS - 1 else \
+                    lo + (b + 1) * width
+                n_occ += 1
+        # PySPH's cell (the coarsest support) unless a smaller one is
+        # modelled at least CHOICE_MARGIN cheaper.
+        best_cost = 0.0
+        for b in range(n_occ):
+            best_cost += counts[occupied[b]] * query_cost(edges[b], rs,
+                                                          coarse, self.dim)
+        best_cost *= 1.0 - CHOICE_MARGIN
+        for o in range(n_occ):
+            for k in range(1, self.max_divisions + 1):
+                cell = rs * edges[o] * (1.0 + CHOICE_SLACK) / k
+                if cell >= coarse or cell < smallest:
+                    continue
+                cost = 0.0
+                for b in range(n_occ):
+                    cost += counts[occupied[b]] * query_cost(
+                        edges[b], rs, cell, self.dim)
+                if cost < best_cost:
+                    best_cost = cost
+                    best = cell
+        return best
 
     cpdef _refresh(self):
         LinkedListNNPS._refresh(self)

@@ -534,9 +534,13 @@ def _shepard_nnps_factory(app):
     """The Shepard evaluator's neighbour search: the run's linked-list
     class (``app.linked_list_class()``), sorting neighbours by gid when
     the run does (``--sort-gids``, so that a run is bitwise the same with
-    either search); ``None`` (PySPH's default) for another ``--nnps``."""
+    either search) and sizing its cells as the run's does
+    (``--nnps-cell-rule``); ``None`` (PySPH's default) for another ``--nnps``."""
     import functools
     cls = app.linked_list_class()
     if cls is None:
         return None
-    return functools.partial(cls, sort_gids=bool(app.options.sort_gids))
+    kw = dict(sort_gids=bool(app.options.sort_gids))
+    if app.options.nnps_cells == 'fine':
+        kw['cell_rule'] = app.options.nnps_cell_rule
+    return functools.partial(cls, **kw)

@@ -41,20 +41,26 @@ def _neighbours(nnps, arrays):
     return out
 
 
+@pytest.mark.parametrize('rule', ['cost', 'divide'])
 @pytest.mark.parametrize('periodic', [False, True], ids=['box', 'periodic'])
-def test_fine_cells_find_the_linked_list_neighbours(periodic):
+def test_fine_cells_find_the_linked_list_neighbours(periodic, rule):
     arrays = _arrays(1)
     kw = dict(xmin=0, xmax=1, ymin=0, ymax=0.5, periodic_in_x=True)
 
-    def search(cls):
+    def search(cls, **extra):
         dm = DomainManager(**kw) if periodic else None
-        return cls(dim=2, particles=arrays, radius_scale=2.0, domain=dm)
+        return cls(dim=2, particles=arrays, radius_scale=2.0, domain=dm,
+                   **extra)
     ll = search(LinkedListNNPS)
     ref = _neighbours(ll, arrays)
-    fine = search(fine_cell_nnps_class())
-    # 0.044 / 0.01 -> the coarse cell is divided 4 times per side.
-    assert fine.divisions == 4
-    assert fine.n_cells > 10 * ll.n_cells
+    fine = search(fine_cell_nnps_class(), cell_rule=rule)
+    if rule == 'divide':
+        # 0.044 / 0.01 -> the coarse cell is divided 4 times per side.
+        assert fine.divisions == 4
+        assert fine.n_cells > 10 * ll.n_cells
+    else:
+        assert ll.cell_size / 8 <= fine.cell_size < ll.cell_size
+        assert fine.n_cells > 3 * ll.n_cells
     got = _neighbours(fine, arrays)
     assert got == ref
     assert sum(len(v) for v in got.values()) > 10 * len(got)
@@ -62,6 +68,78 @@ def test_fine_cells_find_the_linked_list_neighbours(periodic):
     cells = fine.cell_size
     fine.update()
     assert fine.cell_size == cells and _neighbours(fine, arrays) == ref
+
+
+@pytest.mark.parametrize('fraction', [1.0, 0.61, 0.37, 0.2, 0.13])
+def test_any_cell_size_finds_the_linked_list_neighbours(fraction):
+    """The cell size only changes the cost: cells of any fraction of the
+    coarsest support (not a whole division of it) give PySPH's
+    neighbours."""
+    arrays = _arrays(2)
+    ll = LinkedListNNPS(dim=2, particles=arrays, radius_scale=2.0)
+    fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0,
+                                  fixed_cell=fraction * ll.cell_size)
+    assert fine.cell_size == pytest.approx(fraction * ll.cell_size)
+    assert _neighbours(fine, arrays) == _neighbours(ll, arrays)
+
+
+def _model_cost(h, cell, visit=8.0, h_over_dx=1.5, rs=2.0):
+    """``query_cost`` of fine_cell_nnps.pyx summed over particles of
+    smoothing lengths ``h`` (exact h, no histogram)."""
+    blk = 2 * np.ceil(rs * h / cell) + 1
+    return (blk ** 2 * (visit + (cell * h_over_dx / h) ** 2)).sum()
+
+
+def test_cost_rule_picks_a_cheap_cell_and_ignores_outliers():
+    """The cost rule's cell is within 3 % of the modelled cost of the best
+    of a fine sweep of sizes (its histogram rounds h up to bin edges), is
+    cheaper than PySPH's cell by the model, and a few particles with a
+    small h (split children below their level's h) leave it where it was,
+    where the division rule shrinks every cell."""
+    arrays = _arrays(3)
+    h = np.concatenate([pa.h for pa in arrays])
+    coarse = 2.0 * h.max()
+    fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0)
+    sweep = np.linspace(coarse / 8, coarse, 2000)
+    best = min(_model_cost(h, c) for c in sweep)
+    got = _model_cost(h, fine.cell_size)
+    assert got <= 1.03 * best
+    assert got < 0.9 * _model_cost(h, coarse)
+    cell = fine.cell_size
+    # Five particles with 0.4 times the smallest h.
+    arrays[0].h[:5] = 0.4 * h.min()
+    kept = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0)
+    assert kept.cell_size == pytest.approx(cell, rel=0.05)
+    shrunk = fine_cell_nnps_class()(dim=2, particles=arrays,
+                                    radius_scale=2.0, cell_rule='divide')
+    assert shrunk.cell_size < 0.6 * cell
+    assert _neighbours(kept, arrays) == _neighbours(shrunk, arrays)
+
+
+def test_cost_rule_follows_a_changing_h():
+    """After the particles' h grows by half, a domain update gives cells
+    half as large again (a new choice: the h range moved by more than the
+    allowed drift), with PySPH's neighbours."""
+    arrays = _arrays(4)
+    dm = DomainManager(xmin=0, xmax=1, ymin=0, ymax=0.5, periodic_in_x=True)
+    fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0,
+                                  domain=dm)
+    cell = fine.cell_size
+    for pa in arrays:
+        pa.h[:] *= 1.5
+    dm.update()
+    fine.update()
+    assert fine.cell_size == pytest.approx(1.5 * cell, rel=0.02)
+    ll = LinkedListNNPS(dim=2, particles=arrays, radius_scale=2.0,
+                        domain=DomainManager(xmin=0, xmax=1, ymin=0,
+                                             ymax=0.5, periodic_in_x=True))
+    assert _neighbours(fine, arrays) == _neighbours(ll, arrays)
+
+
+def test_cell_rule_is_checked():
+    with pytest.raises(ValueError, match='cell_rule'):
+        fine_cell_nnps_class()(dim=2, particles=_arrays(1)[:1],
+                               radius_scale=2.0, cell_rule='fastest')
 
 
 def test_uniform_h_keeps_pysph_cells():
@@ -115,7 +193,9 @@ def test_window_maximum_is_the_brute_force_one(seed, squash):
     arrays = _arrays(seed)
     for pa in arrays:
         pa.y[:] *= squash
-    fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0)
+    # The division rule's cells: the smallest, so that R reaches 4.
+    fine = fine_cell_nnps_class()(dim=2, particles=arrays, radius_scale=2.0,
+                                  cell_rule='divide')
     ncx, ncy = fine.ncells_per_dim.get(0), fine.ncells_per_dim.get(1)
     reaches = []
     for i, pa in enumerate(arrays):
