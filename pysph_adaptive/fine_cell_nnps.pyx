@@ -159,7 +159,7 @@ cdef inline void _line_max(double* src, double* dst, long base, long stride,
 CELL_RULES = ('cost', 'divide')
 #: Bins of the h histogram of ``FineCellNNPS.cheapest_cell``.
 cdef enum:
-    HIST_BINS = 48
+    HIST_BINS = 32
 #: The query cost model: a cell visit costs ``CELL_VISIT`` candidates'
 #: distance tests, and a particle has ``H_OVER_DX ** dim`` source particles
 #: per (its own h)^dim of area, as at the scenes' h = 1.5 dx (measured:
@@ -169,12 +169,8 @@ cdef double H_OVER_DX = 1.5
 #: A cell smaller than the coarsest support is taken only if modelled at
 #: least this much cheaper.
 cdef double CHOICE_MARGIN = 0.02
-#: The choice is made again after this many domain updates, or when the
-#: smallest or largest h has moved by more than CHOICE_DRIFT.
-cdef int CHOICE_EVERY = 20
-cdef double CHOICE_DRIFT = 0.01
 #: Candidate cells are this much larger than a bin edge's support, so that
-#: h creeping up between choices does not lengthen a reach.
+#: an h just above a bin's upper edge (rounding) keeps its reach.
 cdef double CHOICE_SLACK = 0.01
 
 
@@ -196,6 +192,26 @@ cdef inline double query_cost(double h, double rs, double cell,
     return visits * (CELL_VISIT + cand)
 
 
+cdef inline double _power(double x, int dim) noexcept nogil:
+    return x if dim == 1 else (x * x if dim == 2 else x * x * x)
+
+
+@cython.cdivision(True)
+cdef inline double _histogram_cost(double cell, int n, double* reach,
+                                   double* count, double* dens,
+                                   int dim) noexcept nogil:
+    """Sum of ``count * query_cost(edge, rs, cell, dim)`` over n histogram
+    bins (``reach`` = rs * edge, ``dens`` = count (H_OVER_DX / edge)^dim):
+    the same model with the per-bin factors computed once."""
+    cdef double total = 0.0, inv = 1.0 / cell, celld = _power(cell, dim)
+    cdef double blk
+    cdef int b
+    for b in range(n):
+        blk = _power(2.0 * ceil(reach[b] * inv) + 1.0, dim)
+        total += blk * (CELL_VISIT * count[b] + celld * dens[b])
+    return total
+
+
 cdef class FineCellNNPS(LinkedListNNPS):
     """Linked-list search with cells sized by the finest particle and a
     per-cell maximum h (module docstring)."""
@@ -210,9 +226,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
     cdef public double divided_cell  # the cell size set by the last update
     cdef public str cell_rule        # 'cost' or 'divide' (module docstring)
     cdef public double fixed_cell    # > 0: cells of this size (benchmarks)
-    cdef public double chosen_lo, chosen_hi   # h range at the last choice
-    cdef public int since_choice     # domain updates since the last choice
-    cdef public double chosen_ratio  # the last choice / its coarse cell
     cdef DoubleArray cur_hmax, cur_window
     cdef IntArray cur_table
     cdef double cur_src_hmax
@@ -231,8 +244,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
         self.max_divisions = max_divisions
         self.cell_rule = cell_rule
         self.fixed_cell = fixed_cell
-        self.chosen_ratio = -1.0
-        self.since_choice = 0
         self.divisions = 1
         self.divided_cell = -1.0
         self.cell_hmaxs = [DoubleArray() for i in range(len(particles))]
@@ -257,7 +268,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
             if self.fixed_cell > 0:
                 cell = self.fixed_cell
             elif self.cell_rule == 'cost':
-                cell = self._cost_rule_cell(coarse)
+                cell = self.cheapest_cell(coarse)
             else:
                 if manager.hmin > 0:
                     n = <int>(coarse / manager.hmin)
@@ -267,33 +278,6 @@ cdef class FineCellNNPS(LinkedListNNPS):
             self.divided_cell = cell
             manager.set_cell_size(cell)
         LinkedListNNPS.update(self)
-
-    cdef double _cost_rule_cell(self, double coarse):
-        """The cell of the cost rule: the last choice, as a fraction of
-        the coarsest support, while the h range (each array's h.minimum /
-        maximum, just updated by the domain manager) stays within
-        ``CHOICE_DRIFT`` of the range it was chosen for, for at most
-        ``CHOICE_EVERY`` domain updates; else a new choice
-        (``cheapest_cell``)."""
-        cdef double lo = 1e300, hi = 0.0
-        cdef NNPSParticleArrayWrapper pa
-        for pa in self.pa_wrappers:
-            if pa.h.length == 0:
-                continue
-            if pa.h.minimum < lo:
-                lo = pa.h.minimum
-            if pa.h.maximum > hi:
-                hi = pa.h.maximum
-        self.since_choice += 1
-        if (self.chosen_ratio > 0 and self.since_choice < CHOICE_EVERY and
-                abs(lo - self.chosen_lo) <= CHOICE_DRIFT * self.chosen_lo and
-                abs(hi - self.chosen_hi) <= CHOICE_DRIFT * self.chosen_hi):
-            return self.chosen_ratio * coarse
-        cdef double cell = self.cheapest_cell(coarse)
-        self.chosen_ratio = cell / coarse
-        self.chosen_lo, self.chosen_hi = lo, hi
-        self.since_choice = 0
-        return cell
 
     @cython.boundscheck(False)
     @cython.wraparound(False)
@@ -310,13 +294,15 @@ cdef class FineCellNNPS(LinkedListNNPS):
         max_divisions, and the coarsest support itself, which is kept
         unless another is ``CHOICE_MARGIN`` cheaper."""
         cdef double rs = self.radius_scale
-        cdef double lo = 1e300, hi = 0.0, width, edge, cell, cost
-        cdef double best = coarse, best_cost = -1.0
+        cdef double lo = 1e300, hi = 0.0, inv_width, edge, cell, cost
+        cdef double best = coarse, best_cost
         cdef double smallest = coarse / self.max_divisions
         cdef long counts[HIST_BINS]
         cdef double edges[HIST_BINS]
-        cdef int occupied[HIST_BINS]
-        cdef int n_occ = 0, b, k, o
+        cdef double reach[HIST_BINS]     # radius_scale * edge
+        cdef double weight[HIST_BINS]    # count
+        cdef double dens[HIST_BINS]      # count (H_OVER_DX / edge)^dim
+        cdef int n_occ = 0, b, k, o, dim = self.dim
         cdef long i, np_
         cdef double* h
         cdef NNPSParticleArrayWrapper pa
@@ -330,39 +316,35 @@ cdef class FineCellNNPS(LinkedListNNPS):
                     hi = h[i]
         if not hi > lo * (1.0 + 1e-9):
             return coarse
-        width = (hi - lo) / HIST_BINS
+        inv_width = HIST_BINS / (hi - lo)
         for b in range(HIST_BINS):
             counts[b] = 0
         for pa in self.pa_wrappers:
             h = pa.h.data
             np_ = pa.h.length
             for i in range(np_):
-                b = <int>((h[i] - lo) / width)
-                if b >= HIST_BINS:
-                    b = HIST_BINS - 1
-                counts[b] += 1
+                b = <int>((h[i] - lo) * inv_width)
+                counts[b if b < HIST_BINS else HIST_BINS - 1] += 1
         for b in range(HIST_BINS):
             if counts[b] > 0:
-                occupied[n_occ] = b
-                edges[n_occ] = hi if b == HIST_BINS - 1 else \
-                    lo + (b + 1) * width
+                edge = hi if b == HIST_BINS - 1 else lo + (b + 1) / inv_width
+                edges[n_occ] = edge
+                reach[n_occ] = rs * edge
+                weight[n_occ] = counts[b]
+                dens[n_occ] = counts[b] * _power(H_OVER_DX / edge, dim)
                 n_occ += 1
         # PySPH's cell (the coarsest support) unless a smaller one is
         # modelled at least CHOICE_MARGIN cheaper.
-        best_cost = 0.0
-        for b in range(n_occ):
-            best_cost += counts[occupied[b]] * query_cost(edges[b], rs,
-                                                          coarse, self.dim)
-        best_cost *= 1.0 - CHOICE_MARGIN
+        best_cost = (1.0 - CHOICE_MARGIN) * _histogram_cost(
+            coarse, n_occ, reach, weight, dens, dim)
         for o in range(n_occ):
             for k in range(1, self.max_divisions + 1):
                 cell = rs * edges[o] * (1.0 + CHOICE_SLACK) / k
-                if cell >= coarse or cell < smallest:
+                if cell < smallest:
+                    break
+                if cell >= coarse:
                     continue
-                cost = 0.0
-                for b in range(n_occ):
-                    cost += counts[occupied[b]] * query_cost(
-                        edges[b], rs, cell, self.dim)
+                cost = _histogram_cost(cell, n_occ, reach, weight, dens, dim)
                 if cost < best_cost:
                     best_cost = cost
                     best = cell
