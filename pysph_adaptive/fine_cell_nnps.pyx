@@ -9,11 +9,29 @@ With particles of several spacings, that cell is the coarsest particle's
 support, and a fine particle scans many times as many candidates as it
 has neighbours (16 x in 2D at a 4:1 spacing ratio).
 
-``FineCellNNPS`` divides that cell into ``n = floor(h_max / h_min)``
-(at most ``max_divisions``) per side, so that a cell is at least the
-finest particle's support.  With h nearly uniform (n = 1) the cells are
-PySPH's.  Per source array and cell it keeps the largest h of the cell's
-particles (``h_cell``) and the largest h within reach of the cell
+``FineCellNNPS`` bins into smaller cells.  Their size (``cell_rule``):
+
+* ``'cost'`` (the default): the size, between the coarsest support /
+  ``max_divisions`` and the coarsest support, of least modelled query
+  cost over every particle's h (``cheapest_cell``, ``_histogram_cost``): a
+  query of support 2h visits (2k + 1)^dim cells, k = ceil(2h / cell),
+  each costing ``CELL_VISIT`` distance tests plus one per candidate.
+  PySPH's cell is kept unless another is ``CHOICE_MARGIN`` cheaper, so
+  with h nearly uniform the cells are PySPH's.  Chosen afresh at every
+  domain update from the current h alone (a restarted run chooses as
+  the run it continues).
+* ``'divide'``: the coarsest support divided into ``n = floor(h_max /
+  h_min)`` (at most ``max_divisions``) per side.  One particle with a
+  small h (a split child whose h is below its level's) then shrinks
+  every cell, and the particles whose support is just over a whole
+  number of cells reach one cell further each way: on the paper-size
+  wet film's state at step 122,000 the queries visited 25 cells (liquid)
+  and 81 (gas) on average, and an evaluation took 7-11 % longer than
+  with the cost rule's cells (``docs/benchmarks.md``, "The cell size").
+
+Any cell size gives the same neighbours.  Per source array and cell it
+keeps the largest h of the cell's particles (``h_cell``) and the
+largest h within reach of the cell
 (``H``, a running maximum over the cells within ``radius_scale * h_max``).
 For a particle i it visits the cells within ``radius_scale * max(h_i,
 H)`` and skips, before touching its particles, every cell whose nearest
@@ -160,10 +178,11 @@ CELL_RULES = ('cost', 'divide')
 #: Bins of the h histogram of ``FineCellNNPS.cheapest_cell``.
 cdef enum:
     HIST_BINS = 32
-#: The query cost model: a cell visit costs ``CELL_VISIT`` candidates'
-#: distance tests, and a particle has ``H_OVER_DX ** dim`` source particles
-#: per (its own h)^dim of area, as at the scenes' h = 1.5 dx (measured:
-#: ``benchmarks/query_cost.py --cells``).
+#: The query cost model (``_histogram_cost``): a cell visit costs
+#: ``CELL_VISIT`` candidates' distance tests (read off the sweep of cell
+#: sizes in docs/benchmarks.md, "The cell size"), and a particle has
+#: ``H_OVER_DX ** dim`` source particles per (its own h)^dim of area, as
+#: at the scenes' h = 1.5 dx.
 cdef double CELL_VISIT = 8.0
 cdef double H_OVER_DX = 1.5
 #: A cell smaller than the coarsest support is taken only if modelled at
@@ -174,24 +193,6 @@ cdef double CHOICE_MARGIN = 0.02
 cdef double CHOICE_SLACK = 0.01
 
 
-cdef inline double query_cost(double h, double rs, double cell,
-                              int dim) noexcept nogil:
-    """Modelled cost of one query of a particle of smoothing length ``h``
-    (support ``rs * h``) with cells of side ``cell``: the (2k + 1)^dim
-    cells visited, k = ceil(rs h / cell), each a visit plus its
-    candidates, the particles of spacing h / H_OVER_DX in it."""
-    cdef int k = <int>ceil(rs * h / cell)
-    cdef double blk = 2 * k + 1, per = cell * H_OVER_DX / h
-    cdef double visits = blk, cand = per
-    if dim > 1:
-        visits *= blk
-        cand *= per
-    if dim > 2:
-        visits *= blk
-        cand *= per
-    return visits * (CELL_VISIT + cand)
-
-
 cdef inline double _power(double x, int dim) noexcept nogil:
     return x if dim == 1 else (x * x if dim == 2 else x * x * x)
 
@@ -200,9 +201,12 @@ cdef inline double _power(double x, int dim) noexcept nogil:
 cdef inline double _histogram_cost(double cell, int n, double* reach,
                                    double* count, double* dens,
                                    int dim) noexcept nogil:
-    """Sum of ``count * query_cost(edge, rs, cell, dim)`` over n histogram
-    bins (``reach`` = rs * edge, ``dens`` = count (H_OVER_DX / edge)^dim):
-    the same model with the per-bin factors computed once."""
+    """Modelled cost of the queries of n histogram bins with cells of side
+    ``cell``.  A query of a particle of smoothing length h (support rs h)
+    visits (2k + 1)^dim cells, k = ceil(rs h / cell), each costing
+    ``CELL_VISIT`` plus its candidates, (cell H_OVER_DX / h)^dim.  Per
+    bin: ``reach`` = rs * edge, ``count`` its particles, ``dens`` = count
+    (H_OVER_DX / edge)^dim."""
     cdef double total = 0.0, inv = 1.0 / cell, celld = _power(cell, dim)
     cdef double blk
     cdef int b
@@ -257,9 +261,9 @@ cdef class FineCellNNPS(LinkedListNNPS):
 
     cpdef update(self):
         # The domain manager sized its cells by h_max (and has built its
-        # ghost strips with them); bin into n x n (x n) times smaller cells,
-        # each at least the finest support.  Called again without a domain
-        # update (cells already divided), it keeps them.
+        # ghost strips with them); bin into smaller cells, sized by
+        # cell_rule.  Called again without a domain update (cells already
+        # chosen), it keeps them.
         manager = self.domain.manager
         cdef double coarse = manager.cell_size
         cdef double cell
@@ -284,7 +288,7 @@ cdef class FineCellNNPS(LinkedListNNPS):
     @cython.cdivision(True)
     cpdef double cheapest_cell(self, double coarse):
         """The cell size in [coarse / max_divisions, coarse] of least
-        modelled query cost (module docstring, ``query_cost``) over the
+        modelled query cost (``_histogram_cost``) over the
         particles of every array, ghosts included, from a histogram of
         their h in ``HIST_BINS`` equal bins, each bin's particles taken at
         the bin's upper edge.  The cost only jumps where some particle's

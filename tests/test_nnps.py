@@ -84,8 +84,9 @@ def test_any_cell_size_finds_the_linked_list_neighbours(fraction):
 
 
 def _model_cost(h, cell, visit=8.0, h_over_dx=1.5, rs=2.0):
-    """``query_cost`` of fine_cell_nnps.pyx summed over particles of
-    smoothing lengths ``h`` (exact h, no histogram)."""
+    """The query-cost model of fine_cell_nnps.pyx (``_histogram_cost``),
+    summed over particles of smoothing lengths ``h`` (exact h, no
+    histogram)."""
     blk = 2 * np.ceil(rs * h / cell) + 1
     return (blk ** 2 * (visit + (cell * h_over_dx / h) ** 2)).sum()
 
