@@ -535,7 +535,8 @@ def _shepard_nnps_factory(app):
     class (``app.linked_list_class()``), sorting neighbours by gid when
     the run does (``--sort-gids``, so that a run is bitwise the same with
     either search) and sizing its cells as the run's does
-    (``--nnps-cell-rule``); ``None`` (PySPH's default) for another ``--nnps``."""
+    (``--nnps-cell-rule``); ``None`` (PySPH's default) for another
+    ``--nnps``."""
     import functools
     cls = app.linked_list_class()
     if cls is None:

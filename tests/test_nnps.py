@@ -242,3 +242,23 @@ def test_shepard_filter_with_fine_cells_is_pysph_s():
         assert np.abs(pa.rho / rho0 - 1).max() > 1e-3
         rho[name] = pa.rho.copy()
     assert np.allclose(rho['fine'], rho['ll'], rtol=1e-13, atol=0)
+
+
+@pytest.mark.parametrize('rule', ['cost', 'divide'])
+def test_cell_rule_option_reaches_both_searches(run, tmp_path, rule):
+    """``--nnps-cell-rule`` sets the rule of the run's search and of the
+    Shepard filter's."""
+    from pysph_adaptive.scheme import _shepard_nnps_factory
+    from pysph_adaptive.testing import BoxScene
+    app = run(BoxScene(fname='b'), tmp_path, '--adaptive', '--coarsen', 2,
+              '--tf', 1, '--max-steps', 2, '--no-monitor',
+              '--nnps-cell-rule', rule)
+    assert app.nnps.cell_rule == rule
+    assert _shepard_nnps_factory(app).keywords['cell_rule'] == rule
+
+
+def test_bad_cell_rule_option_is_refused(run, tmp_path, capsys):
+    from pysph_adaptive.testing import BoxScene
+    with pytest.raises(SystemExit):
+        run(BoxScene(fname='b'), tmp_path, '--nnps-cell-rule', 'fastest')
+    assert '--nnps-cell-rule' in capsys.readouterr().err
