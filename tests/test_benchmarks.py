@@ -387,3 +387,27 @@ def test_negative_interleave_is_refused_before_any_run(script, argv, capsys):
     assert exc.value.code == 2
     err = capsys.readouterr().err
     assert '--interleave must be >= 0' in err and 'got -1' in err
+
+
+def test_cell_rule_cost_tiny(tmp_path):
+    """The cell-rule benchmark on 3 steps of the tiny wet film, in turns:
+    both rules of both runs are timed, and the JSON has their ratio."""
+    import cell_rule_cost
+    cell_rule_cost.main(['--size', 'tiny', '--steps', '3', '--repeat', '1',
+                         '--interleave', '1', '--uniform', '--results',
+                         str(tmp_path)])
+    saved = json.loads((tmp_path / 'cell_rule_cost_tiny.json').read_text())
+    assert [r['run'] for r in saved['rows']] == ['adaptive Cr=1.2',
+                                                 'uniform L2']
+    for r in saved['rows']:
+        assert r['steps'] == 3
+        assert r['cost'] > 0 and r['divide'] > 0
+        assert r['ratio'] == pytest.approx(r['cost'] / r['divide'])
+
+
+def test_cell_rule_cost_refuses_a_missing_restart_file(tmp_path, capsys):
+    import cell_rule_cost
+    with pytest.raises(SystemExit) as exc:
+        cell_rule_cost.main(['--restart-file', str(tmp_path / 'none.hdf5')])
+    assert exc.value.code == 2
+    assert '--restart-file: no such file' in capsys.readouterr().err
