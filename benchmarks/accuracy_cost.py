@@ -286,8 +286,8 @@ def drop_scene(size, module, cls_name, quick_height, quick_film=None,
     phases with the same C_r (Table 4's runs; Fig. 16's gas 1.1 / liquid
     1.05 is the scene's own default)."""
     import importlib
-    from pysph_adaptive.drop_impact import D, LEVEL_SPACING
-    base_cls = getattr(importlib.import_module(module), cls_name)
+    from pysph_adaptive.scenes.drop_impact import D, LEVEL_SPACING
+    base_cls = getattr(importlib.import_module('pysph_adaptive.scenes.' + module), cls_name)
     if size == 'paper':
         # the paper's runs: uniform Levels 1-3 (and 0), adaptive Level 3
         # -> 0, 0.025-0.2 mm (Tables 1-4)
@@ -327,7 +327,7 @@ def drop_scene(size, module, cls_name, quick_height, quick_film=None,
 def wet_scene(size):
     """The wet film (Sec. 4.1, Table 2): 8 x 4 mm at quick size, to
     0.25 ms; the paper's 20 x 10 mm to 2 ms."""
-    from pysph_adaptive.drop_impact import D
+    from pysph_adaptive.scenes.drop_impact import D
     return drop_scene(size, 'drop_impact_wet', 'DropImpactWet', 4 * D)
 
 
@@ -344,7 +344,7 @@ def dry_scene(size):
     Level 2, the reference, was stopped by the monitors at 0.190 ms, a gas
     particle trapped between the spreading drop and the wall having been
     driven through the wall (docs/accuracy_cost.md)."""
-    from pysph_adaptive.drop_impact import D
+    from pysph_adaptive.scenes.drop_impact import D
     return drop_scene(size, 'drop_impact_dry', 'DropImpactDry', 4 * D,
                       paper_tf=1.5e-3, quick_outputs=10)
 
@@ -354,7 +354,7 @@ def pool_scene(size):
     C_r: at quick size 8 x 6 mm with a 3 mm deep pool (three diameters,
     the paper's is ten) to 0.25 ms; the paper's 20 x 20 mm with a 10 mm
     pool to 2 ms."""
-    from pysph_adaptive.drop_impact import D
+    from pysph_adaptive.scenes.drop_impact import D
     return drop_scene(size, 'drop_impact_pool', 'DropImpactPool', 6 * D,
                       quick_film=3 * D, adapt_liquid=True)
 

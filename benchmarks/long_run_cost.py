@@ -83,7 +83,7 @@ def scene_class(size):
     """The wet film (``paper``) or the small domain of the accuracy-cost
     benchmark (``tiny``, for the machinery test)."""
     if size == 'paper':
-        from drop_impact_wet import DropImpactWet
+        from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
         return DropImpactWet
     from accuracy_cost import wet_scene
     return wet_scene('quick')['cls']

@@ -42,8 +42,8 @@ sys.path.insert(0, os.path.join(ROOT, 'examples'))
 
 
 def small_wet():
-    from drop_impact_wet import DropImpactWet
-    from pysph_adaptive.drop_impact import D
+    from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
+    from pysph_adaptive.scenes.drop_impact import D
 
     class SmallWet(DropImpactWet):
         width = 8 * D

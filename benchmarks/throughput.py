@@ -51,7 +51,7 @@ def run_case(case, n, steps, openmp, outdir):
                  '--gravity', '9.81', '--c-liquid', '20', '--c-gas', '60',
                  '--p-ref', '200', '--tf', '10']
     else:
-        from drop_impact_wet import DropImpactWet
+        from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
         app = DropImpactWet(fname=case)
         if case == 'wet_film_no_gas':
             argv.append('--no-gas')

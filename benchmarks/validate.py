@@ -258,7 +258,7 @@ def compare_drop(runs, scene, radius=0.5e-3, u0=5.0, t_contact=1e-4):
         tp = t - t_contact
         ok = (tp > 0) & (tp >= lo * (1 - 1e-9)) & (tp <= hi * (1 + 1e-9)) \
             & np.isfinite(q)
-        from pysph_adaptive.drop_impact import LEVEL_SPACING
+        from pysph_adaptive.scenes.drop_impact import LEVEL_SPACING
         opts = res['options']
         dx = opts.get('dx') or LEVEL_SPACING.get(opts.get('level'), np.nan)
         dx_mm = float(dx) * 1e3

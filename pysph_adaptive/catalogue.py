@@ -1,4 +1,4 @@
-"""The scenes of Yang & Kong Sec. 4 shipped in ``examples/``.
+"""The scenes of Yang & Kong Sec. 4 (``pysph_adaptive.scenes``).
 
 ``python -m pysph_adaptive list`` (or ``pysph-adaptive list``) prints this
 table.  Run times are measured quick defaults with ``--openmp`` on 2
@@ -35,8 +35,9 @@ def table():
     lines += ['%s: %s' % (f.split('/')[-1][:-3], what)
               for f, _, what, _, _ in SCENES]
     lines.append('')
-    lines.append('Run one from the repository root, e.g. '
-                 '`python examples/drop_impact_wet.py --openmp`; add '
+    lines.append('Run one with `python -m pysph_adaptive run '
+                 'drop_impact_wet --openmp` (or from the repository root '
+                 '`python examples/drop_impact_wet.py --openmp`); add '
                  '`--size medium` or `--paper` for larger runs, '
                  '`--no-adaptive` for the '
                  'uniform baseline, `-h` for every option.')

@@ -56,7 +56,7 @@ CHECKED_PROPS = ('x', 'y', 'z', 'u', 'v', 'w', 'rho', 'p', 'm', 'h')
 #: few tens of degrees; at a flat wall or a free edge it is 180 or more.
 #: 120 lies between; the three dry-wall tips that were isolated had 166,
 #: 173 and 178 degrees (docs/stability.md).
-MIXING_OPEN_ANGLE = 120.0
+from .options import MIXING_OPEN_ANGLE  # noqa: E402  (the option table's)
 
 #: Radius, in solid spacings, within which the solid particles around a
 #: fluid particle are looked at, and the default widest open angle
@@ -67,6 +67,48 @@ MIXING_OPEN_ANGLE = 120.0
 #: 38 degrees inside, at least 52 in the slot and 128 in the corner.
 WALL_REACH = 2.5
 WALL_OPEN_ANGLE = 45.0
+
+
+#: Default monitor speed limit, in multiples of a scene's reference speed.
+SPEED_FACTOR = 20
+#: Default monitor bound on the liquid's |rho - rho_r| / rho_r.
+LIQUID_DENSITY_ERROR = 0.1
+#: Smallest default monitor bound on the gas's |rho - rho_r| / rho_r (see
+#: :func:`default_gas_density_error`).
+GAS_DENSITY_ERROR = 1.0
+
+
+def default_max_speed(reference_speed, phase_props):
+    """The speed limit without ``--max-speed`` (m/s): ``SPEED_FACTOR``
+    (20) x the scene's reference speed, or the gas sound speed if larger
+    (beyond it the weakly compressible gas model no longer holds, so a
+    faster particle is a failure whatever the scene)."""
+    lim = SPEED_FACTOR * reference_speed
+    if 'gas' in phase_props:
+        lim = max(lim, phase_props['gas'].c)
+    return lim
+
+
+def default_gas_density_error(reference_speed, phase_props):
+    """The gas bound without ``--max-density-error``.
+
+    An impact at speed U raises the pressure by at most the water-hammer
+    pressure rho_l c_l U.  The gas next to it, at the same pressure, is
+    compressed by (rho - rho_r) / rho_r = rho_l c_l U / (rho_g c_g^2)
+    under the equation of state, Eq. (16): 4.3 for the drop impacts (c_l
+    = 100, c_g = 300 m/s, U = 5 m/s).  A gas compressed beyond that is
+    diverging, not squeezed; below it the compression can be physical (air
+    trapped under a drop).  The bound is never below
+    ``GAS_DENSITY_ERROR`` (1.0).
+    """
+    if 'liquid' not in phase_props or 'gas' not in phase_props:
+        return GAS_DENSITY_ERROR
+    liq, gas = phase_props['liquid'], phase_props['gas']
+    if not (gas.rho_ref > 0 and gas.c > 0):
+        return GAS_DENSITY_ERROR        # the scheme reports the bad value
+    p_impact = liq.rho_ref * liq.c * reference_speed
+    return float(max(GAS_DENSITY_ERROR,
+                     p_impact / (gas.rho_ref * gas.c**2)))
 
 
 def check_settings(max_speed, max_density_error, every,

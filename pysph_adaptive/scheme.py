@@ -16,23 +16,10 @@ from .kernels import YangKongKernel
 from .scene import PHASES, PhaseProperties, SceneEffects, _check
 from . import equations as eq
 
-#: Forms of the continuity equation for pairs of unlike phases.
-CONTINUITY_ACROSS = ('one-way', 'lighter', 'volume', 'mass')
-
-#: Pressure in the momentum equation: absolute (Eq. 12 as printed) or
-#: gauge (minus p_r).
-MOMENTUM_PRESSURES = ('absolute', 'gauge')
-
-#: Pressures in the momentum term between unlike phases: as they are, or
-#: clipped at zero (no tension across the interface).
-CROSS_PHASE_PRESSURES = ('signed', 'no-tension')
-
-#: The wall pressure each phase sees: extrapolated from that phase alone,
-#: one wall pressure from both phases, or the larger of the two.
-WALL_PRESSURES = ('per-phase', 'shared', 'larger')
-
-#: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
-NEIGHBOUR_COUNTS = ('smooth', 'count')
+from .options import (CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES,  # noqa
+                      MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS, WALL_PRESSURES,
+                      OPTIONS, add_options, scheme_defaults,
+                      scheme_param)
 
 #: Per-particle properties of a fluid array (besides PySPH's defaults).
 FLUID_PROPS = ('arho', 'au', 'av', 'aw', 'ax', 'ay', 'az', 'x0', 'y0', 'z0',
@@ -121,6 +108,13 @@ def make_solid(name, x, y, dx, hdx=1.5, z=None, u=0.0, v=0.0, dim=2):
 class YangKongScheme(Scheme):
     r"""Two-phase weakly compressible SPH of Yang & Kong (Sec. 2).
 
+    The keyword parameters, their defaults and allowed ranges are the rows
+    of :data:`pysph_adaptive.options.OPTIONS` that carry a ``param``; the
+    command-line options of the same rows set them
+    (:meth:`add_user_options`, :meth:`consume_user_options`).  Where the
+    default is not the paper's form, ``--scheme-as-printed`` (the
+    application's) switches to it.
+
     Parameters
     ----------
     effects : SceneEffects
@@ -129,6 +123,8 @@ class YangKongScheme(Scheme):
         :class:`PhaseProperties` per phase in ``effects.phases``.
     dim : int
         1, 2 or 3.
+    shift_phases : tuple of str
+        Phases that are shifted when ``shift_coeff > 0``.
     p_ref : float
         Reference pressure :math:`p_r` of Eqs. (15)-(16), Pa, the same in
         every phase so both are in equilibrium at rest (:math:`\rho =
@@ -138,43 +134,50 @@ class YangKongScheme(Scheme):
         disordered particles with a speed :math:`\sqrt{2p_r/\rho}`, which
         enters the time step through ``c_eff``.
     chi, zeta, eps : float
-        Repulsion of Eq. (15): strength :math:`\chi > 0`, exponent
-        :math:`\zeta > 0`, cut-off fraction :math:`0 < \varepsilon < 1`.
+        Repulsion of Eq. (15): strength :math:`\chi`, exponent
+        :math:`\zeta`, cut-off fraction :math:`\varepsilon`.
     n_ref : float
         Reference neighbour number :math:`N_r` of Eqs. (8)-(10) (28 in 2D).
     cfl, cfl_force, cfl_visc : float
         Safety factors of the acoustic, force and viscous time-step limits.
+    continuity_across : str
+        Continuity for pairs of unlike phases: ``'lighter'`` (default;
+        :class:`~pysph_adaptive.equations.ContinuityOtherPhaseLighter`),
+        ``'volume'``
+        (:class:`~pysph_adaptive.equations.ContinuityOtherPhase`),
+        ``'one-way'`` (the heavier phase ignores the lighter) or ``'mass'``
+        (Eq. (11) as printed, with :math:`m_j` of the other phase; the gas
+        next to a moving drop then exceeds its sound speed within steps).
     interface_eps : float
-        Strength of :class:`~pysph_adaptive.equations.InterfacePressureRepulsion`
-        between unlike phases, in [0, 1]; 0 (off) by default in the scheme,
-        the scenes switch it on.
+        Strength of
+        :class:`~pysph_adaptive.equations.InterfacePressureRepulsion`
+        between unlike phases; 0 (default) is off.
     momentum_pressure : str
-        ``'absolute'`` (Eq. (12) as printed, :math:`p_i + p_j`) or
+        ``'absolute'`` (default, Eq. (12) as printed, :math:`p_i + p_j`) or
         ``'gauge'`` (:math:`p_i + p_j - 2p_r`; see
         :class:`~pysph_adaptive.equations.MomentumPressure`).
     cross_phase_pressure : str
-        ``'signed'`` (default here, Eq. (12) for every pair, as printed) or
-        ``'no-tension'`` (pairs of unlike phases clip each pressure at
-        zero, :class:`~pysph_adaptive.equations.MomentumPressureNoTension`;
-        the scenes' default).
+        ``'no-tension'`` (default: pairs of unlike phases clip each
+        pressure at zero,
+        :class:`~pysph_adaptive.equations.MomentumPressureNoTension`, so a
+        liquid in tension does not pull gas in) or ``'signed'`` (Eq. (12)
+        for every pair, as printed).
     wall_pressure : str
         The wall pressure a phase sees
         (:class:`~pysph_adaptive.equations.SolidWallPressure`; the paper
         does not say how its walls are made):
 
-        * ``'per-phase'`` (default here): extrapolated from the phase's own
-          particles alone (slot ``pw0`` liquid, ``pw1`` gas).  A gas
-          particle trapped between the liquid and the wall is pushed by
-          the liquid's pressure and held back only by the gas's: in the
-          dry wall's uniform Level 2 run one was driven through the wall
-          (docs/parameters.md, "Walls").
+        * ``'larger'`` (default): the larger of the two below for each
+          phase (:class:`~pysph_adaptive.equations.LargerWallPressure`).
+        * ``'per-phase'``: extrapolated from the phase's own particles
+          alone (slot ``pw0`` liquid, ``pw1`` gas).  A gas particle trapped
+          between the liquid and the wall is pushed by the liquid's
+          pressure and held back only by the gas's, and can be driven
+          through the wall (docs/parameters.md, "Walls").
         * ``'shared'``: one pressure from the particles of both phases
           (``pw2``).  It holds the trapped gas, but where the liquid is in
           tension (a waterline) it holds the gas back with less than its
-          own pressure: at the cylinder's waterline a gas particle was
-          pulled into the body.
-        * ``'larger'`` (the scenes' default): the larger of the two for
-          each phase (:class:`~pysph_adaptive.equations.LargerWallPressure`).
+          own pressure, and a gas particle can be pulled into a body.
 
         A wall touched by one phase only gets the same pressure every way.
     neighbour_count : str
@@ -184,55 +187,32 @@ class YangKongScheme(Scheme):
         :class:`~pysph_adaptive.equations.SmoothNeighbourCount`.
     band_every, adapt_every : int
         Steps between reference-spacing refreshes (paper: 200) and between
-        split/merge passes (default 1) when a phase adapts.
+        split/merge passes when a phase adapts.
     merge_every : int
-        Merge on every ``merge_every``-th split/merge pass (default 1; the
-        scenes use 10, see
-        :class:`~pysph_adaptive.adaptivity.AdaptiveResolution`).
+        Merge on every ``merge_every``-th split/merge pass (default 10, see
+        :class:`~pysph_adaptive.adaptivity.AdaptiveResolution`; 1 merges at
+        every pass, as in the paper).
     shift_coeff : float
         Particle-shifting strength A >= 0 of
         :class:`~pysph_adaptive.equations.ParticleShift` (not in the
         paper); 0 (default) is the scheme as printed.  The drop scenes and
-        the dam break use 1 (measured in docs/parameters.md).
-    shift_phases : tuple of str
-        Phases that are shifted when ``shift_coeff > 0``.
-    continuity_across : str
-        ``'volume'`` (default; see :class:`~pysph_adaptive.equations.ContinuityOtherPhase`)
-        or ``'mass'`` (Eq. (11) literally, with :math:`m_j` of the other phase).
+        the dam break set 1 (docs/parameters.md).
     """
 
-    def __init__(self, effects, phase_props, dim=2, p_ref=1.0e4, chi=0.05,
-                 zeta=4.0, eps=0.8, n_ref=28.0, cfl=0.25, cfl_force=0.25,
-                 cfl_visc=0.125, continuity_across='lighter',
-                 band_every=200, adapt_every=1, merge_every=1,
-                 interface_eps=0.0,
-                 neighbour_count='count', momentum_pressure='absolute',
-                 cross_phase_pressure='signed', shift_coeff=0.0,
-                 shift_phases=(), wall_pressure='per-phase'):
+    def __init__(self, effects, phase_props, dim=2, shift_phases=(),
+                 **params):
         _check(isinstance(effects, SceneEffects),
                "effects must be a SceneEffects, got %r" % type(effects))
         self.effects = effects
         self.phase_props = dict(phase_props)
         self.dim = dim
-        self.p_ref = p_ref
-        self.chi = chi
-        self.zeta = zeta
-        self.eps = eps
-        self.n_ref = n_ref
-        self.cfl = cfl
-        self.cfl_force = cfl_force
-        self.cfl_visc = cfl_visc
-        self.continuity_across = continuity_across
-        self.band_every = band_every
-        self.adapt_every = adapt_every
-        self.merge_every = merge_every
-        self.interface_eps = interface_eps
-        self.neighbour_count = neighbour_count
-        self.momentum_pressure = momentum_pressure
-        self.cross_phase_pressure = cross_phase_pressure
-        self.shift_coeff = shift_coeff
+        defaults = scheme_defaults()
+        for key in params:
+            _check(key in defaults, "unknown scheme parameter %r; known: %s"
+                   % (key, ', '.join(sorted(defaults))))
+        for key, val in defaults.items():
+            setattr(self, key, params.get(key, val))
         self.shift_phases = tuple(shift_phases)
-        self.wall_pressure = wall_pressure
         self.validate()
         super(YangKongScheme, self).__init__(
             fluids=list(effects.phases), solids=effects.solid_names, dim=dim)
@@ -253,46 +233,24 @@ class YangKongScheme(Scheme):
             _check(ph in self.effects.phases,
                    "phase_props: phase %r given but not in the scene's "
                    "phases %s" % (ph, self.effects.phases))
-        _check(self.p_ref >= 0, "p_ref must be >= 0 Pa, got %r" % self.p_ref)
-        _check(self.chi > 0, "chi (repulsion strength, Eq. 15) must be > 0, "
-               "got %r" % self.chi)
-        _check(self.zeta > 0, "zeta (repulsion exponent, Eq. 15) must be > 0,"
-               " got %r" % self.zeta)
-        _check(0 < self.eps < 1, "eps (repulsion cut-off, Eq. 15) must be in "
-               "(0, 1), got %r" % self.eps)
-        _check(self.n_ref > 0, "n_ref (N_r of Eq. 8-10) must be > 0, got %r"
-               % self.n_ref)
-        for name in ('cfl', 'cfl_force', 'cfl_visc'):
-            val = getattr(self, name)
-            _check(0 < val <= 1, "%s must be in (0, 1], got %r" % (name, val))
-        _check(0 <= self.interface_eps <= 1, "interface_eps (interface term"
-               " between phases) must be in [0, 1], got %r"
-               % (self.interface_eps,))
-        _check(self.neighbour_count in NEIGHBOUR_COUNTS, "neighbour_count "
-               "must be one of %s, got %r" % (', '.join(NEIGHBOUR_COUNTS),
-                                              self.neighbour_count))
-        _check(self.momentum_pressure in MOMENTUM_PRESSURES,
-               "momentum_pressure must be one of %s, got %r"
-               % (', '.join(MOMENTUM_PRESSURES), self.momentum_pressure))
-        _check(self.cross_phase_pressure in CROSS_PHASE_PRESSURES,
-               "cross_phase_pressure must be one of %s, got %r"
-               % (', '.join(CROSS_PHASE_PRESSURES), self.cross_phase_pressure))
-        _check(self.wall_pressure in WALL_PRESSURES,
-               "wall_pressure must be one of %s, got %r"
-               % (', '.join(WALL_PRESSURES), self.wall_pressure))
-        _check(self.shift_coeff >= 0, "shift_coeff (particle shifting A) must "
-               "be >= 0 (0 = off), got %r" % (self.shift_coeff,))
+        for param in scheme_defaults():
+            scheme_param(param).check(getattr(self, param), name=param)
         for ph in self.shift_phases:
             _check(ph in self.effects.phases, "shift_phases: %r is not a "
                    "phase of this scene %s" % (ph, self.effects.phases))
-        for name in ('band_every', 'adapt_every', 'merge_every'):
-            val = getattr(self, name)
-            _check(int(val) == val and val >= 1, "%s must be an integer >= 1"
-                   " (steps), got %r" % (name, val))
-        _check(self.continuity_across in CONTINUITY_ACROSS,
-               "continuity_across must be one of %s, got %r"
-               % (', '.join(CONTINUITY_ACROSS),
-                  self.continuity_across))
+
+    # -- command line (PySPH's Scheme API) -------------------------------
+    def add_user_options(self, group):
+        """The scheme's rows of the option table as argparse options."""
+        add_options(group, 'scheme')
+
+    def consume_user_options(self, options):
+        """Take the scheme's parameters from parsed options (validated
+        when the scene configures the scheme with its effects)."""
+        for param in scheme_defaults():
+            dest = next(o.dest for o in OPTIONS if o.param == param)
+            if hasattr(options, dest):
+                setattr(self, param, getattr(options, dest))
 
     def attributes_changed(self):
         """Re-validate after ``configure(**kw)``; follow the declared phases."""

@@ -1,12 +1,8 @@
 import os
-import sys
 
 import pytest
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXAMPLES = os.path.join(ROOT, 'examples')
-if EXAMPLES not in sys.path:
-    sys.path.insert(0, EXAMPLES)
 
 
 def run_app(app, tmp_path, *args):

@@ -1,7 +1,7 @@
 """Scenes reject bad input with a one-line message before compiling."""
 import pytest
 
-from drop_impact_wet import DropImpactWet
+from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
 
 
 @pytest.mark.parametrize('args, match', [
@@ -14,23 +14,23 @@ from drop_impact_wet import DropImpactWet
     (['--size', 'huge'], 'invalid choice'),
     (['--scheme-as-printed', '--gamma-s', '1.3'],
      'gamma_s must be > 2 gamma_m'),
-    (['--c-gas', '0'], 'gas: sound speed c must be > 0'),
-    (['--rep-eps', '1.2'], 'eps'),
+    (['--c-gas', '0'], r'--c-gas \(gas sound speed .*\) must be > 0'),
+    (['--rep-eps', '1.2'], r'--rep-eps .* must be in \(0, 1\)'),
     (['--U0=-5'], 'U0'),
-    (['--cr-gas', '1.5'], r'cr-gas .* \[1, 1.2\]'),
+    (['--cr-gas', '1.5'], r'--cr-gas .* \[1, 1.2\]'),
     (['--cr-liquid', '0.9'], r'cr-liquid .* \[1, 1.2\]'),
     (['--gamma-s', '1.2'], 'gamma_s must be > 2 gamma_m'),
-    (['--gamma-m', '1.0'], r'gamma_m .* \(0, 1\)'),
-    (['--split-lambda', '0.8'], r'lam .* \[0.5, 0.7\]'),
-    (['--band-k', '0'], 'band_k .* > 0'),
-    (['--band-every', '0'], 'band_every must be an integer >= 1'),
-    (['--merge-every', '0'], 'merge_every must be an integer >= 1'),
-    (['--reorder-every=-1'], r'reorder-every must be an integer >= 0'),
+    (['--gamma-m', '1.0'], r'--gamma-m .* \(0, 1\)'),
+    (['--split-lambda', '0.8'], r'--split-lambda .* \[0.5, 0.7\]'),
+    (['--band-k', '0'], '--band-k .* > 0'),
+    (['--band-every', '0'], '--band-every .* must be an integer >= 1'),
+    (['--merge-every', '0'], '--merge-every .* must be an integer >= 1'),
+    (['--reorder-every=-1'], r'--reorder-every .* must be an integer >= 0'),
     (['--coarsest-level', '5'], 'coarsest-level must be one of'),
     (['--output-at-times', '1.0'], r'output-at-times must lie in \(0, tf'),
-    (['--max-speed', '0'], 'max-speed must be > 0'),
+    (['--max-speed', '0'], '--max-speed .* must be > 0'),
     (['--neighbour-count', 'exact'], 'invalid choice'),
-    (['--shift-coeff=-1'], r'shift_coeff .* must be >= 0'),
+    (['--shift-coeff=-1'], r'--shift-coeff .* must be >= 0'),
     (['--shift-coeff', '1', '--shift-phases', 'oil'],
      "shift_phases: 'oil' is not a phase of this scene"),
 ])
@@ -51,21 +51,21 @@ SCENE_CASES = [
     ('drop_impact_dry', 'DropImpactDry', ['--drops', '4'], 'drops must be 1, 2 or 3'),
     ('drop_impact_dry', 'DropImpactDry', ['--dx', '0'], 'dx .* must be > 0'),
     ('drop_impact_dry', 'DropImpactDry', ['--tf', '0'], r'tf \(end time\) must be finite and > 0'),
-    ('drop_impact_pool', 'DropImpactPool', ['--cr-liquid', '1.3'], r'cr-liquid .* \[1, 1.2\]'),
-    ('drop_impact_pool', 'DropImpactPool', ['--c-liquid=-1'], 'liquid: sound speed c must be > 0'),
-    ('drop_impact_pool', 'DropImpactPool', ['--p-ref=-1'], 'p_ref must be >= 0'),
+    ('drop_impact_pool', 'DropImpactPool', ['--cr-liquid', '1.3'], r'--cr-liquid .* \[1, 1.2\]'),
+    ('drop_impact_pool', 'DropImpactPool', ['--c-liquid=-1'], r'--c-liquid \(liquid sound speed .*\) must be > 0'),
+    ('drop_impact_pool', 'DropImpactPool', ['--p-ref=-1'], '--p-ref .* must be >= 0'),
     ('cylinder_water_entry', 'CylinderWaterEntry', ['--body-density', '0'], 'body-density must be > 0'),
     ('cylinder_water_entry', 'CylinderWaterEntry', ['--dx', '0.02'], r'dx \(finest spacing\) must be in \(0, 0.011\]'),
     ('cylinder_water_entry', 'CylinderWaterEntry', ['--dx-max', '0.001'], 'dx-max must be in'),
     ('cylinder_water_entry', 'CylinderWaterEntry', ['--level', '7'], 'level must be one of 0, 1, 2, 3, 4'),
     ('cylinder_water_entry', 'CylinderWaterEntry', ['--U0=-1'], 'U0'),
-    ('cylinder_water_entry', 'CylinderWaterEntry', ['--gamma-m', '0'], r'gamma_m .* \(0, 1\)'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--gamma-m', '0'], r'--gamma-m .* \(0, 1\)'),
     ('dam_break_gate', 'DamBreakGate', ['--gate-speed', '0'], 'gate-speed must be > 0'),
     ('dam_break_gate', 'DamBreakGate', ['--dx', '0.01'], 'three rows in the shallow layer'),
-    ('dam_break_gate', 'DamBreakGate', ['--cr-gas', '2'], r'cr-gas .* \[1, 1.2\]'),
+    ('dam_break_gate', 'DamBreakGate', ['--cr-gas', '2'], r'--cr-gas .* \[1, 1.2\]'),
     ('dam_break_gate', 'DamBreakGate', ['--tf=-0.1'], r'tf \(end time\) must be finite and > 0'),
     ('dam_break_gate', 'DamBreakGate', ['--momentum-pressure', 'x'], 'invalid choice'),
-    ('cylinder_water_entry', 'CylinderWaterEntry', ['--shift-coeff=-0.5'], r'shift_coeff .* must be >= 0'),
+    ('cylinder_water_entry', 'CylinderWaterEntry', ['--shift-coeff=-0.5'], r'--shift-coeff .* must be >= 0'),
 ]
 
 
@@ -74,7 +74,7 @@ def test_every_scene_rejects_bad_input(tmp_path, capsys, module, cls, args,
                                        match):
     import importlib
     import re
-    app = getattr(importlib.import_module(module), cls)()
+    app = getattr(importlib.import_module('pysph_adaptive.scenes.' + module), cls)()
     with pytest.raises(SystemExit) as exc:
         app.run(['-d', str(tmp_path), '-q'] + args)
     assert exc.value.code == 2

@@ -143,8 +143,8 @@ def test_wet_film_run_is_unchanged_by_the_vectorised_ghosts(run, tmp_path,
     """Periodic sides and a mirror top: with neighbours sorted by gid (so
     that the ghosts' order does not matter) an adaptive run is bitwise the
     run with PySPH's domain manager."""
-    import pysph_adaptive.drop_impact as drop
-    from drop_impact_wet import D, DropImpactWet
+    import pysph_adaptive.scenes.drop_impact as drop
+    from pysph_adaptive.scenes.drop_impact_wet import D, DropImpactWet
 
     class SmallWet(DropImpactWet):
         width = 8 * D
@@ -167,7 +167,7 @@ def test_wet_film_run_is_unchanged_by_the_lazy_wrap(run, tmp_path,
     the run that remakes them after both stages, with the neighbours in
     their unsorted order, through splits and the Shepard filter -- and it
     makes the ghosts about half as often."""
-    from drop_impact_wet import D, DropImpactWet
+    from pysph_adaptive.scenes.drop_impact_wet import D, DropImpactWet
     from pysph_adaptive.integrator import RestartablePECIntegrator
 
     class SmallWet(DropImpactWet):

@@ -22,7 +22,7 @@ FLUIDS = ('liquid', 'gas')
 @pytest.mark.parametrize('module,cls,args', SCENES,
                          ids=[s[0] for s in SCENES])
 def test_scene_runs(run, tmp_path, module, cls, args):
-    scene = getattr(importlib.import_module(module), cls)
+    scene = getattr(importlib.import_module('pysph_adaptive.scenes.' + module), cls)
     app = scene(fname=module)
     run(app, tmp_path, '--max-steps', 12, '--pfreq', 6, '--monitor-every', 3,
         *args)
@@ -48,7 +48,7 @@ def test_rigid_cylinder_falls_and_feels_the_water(run, tmp_path):
     """The free cylinder starts at U0 downwards; gravity alone would speed
     it up, the water's pressure slows it: after entry it must be slower
     than free fall would make it."""
-    from cylinder_water_entry import CylinderWaterEntry, G, U0
+    from pysph_adaptive.scenes.cylinder_water_entry import CylinderWaterEntry, G, U0
     app = CylinderWaterEntry(fname='cyl')
     run(app, tmp_path, '--max-steps', 40, '--dx', 0.008, '--dx-max', 0.032,
         '--pfreq', 40)
@@ -60,7 +60,7 @@ def test_rigid_cylinder_falls_and_feels_the_water(run, tmp_path):
 
 
 def test_gate_lifts_at_its_speed(run, tmp_path):
-    from dam_break_gate import DamBreakGate
+    from pysph_adaptive.scenes.dam_break_gate import DamBreakGate
     app = DamBreakGate(fname='dam')
     run(app, tmp_path, '--max-steps', 10, '--dx', 0.006, '--dx-max', 0.024,
         '--gate-speed', 2.0, '--pfreq', 10)

@@ -2,7 +2,7 @@
 import numpy as np
 from pysph.base.utils import get_particle_array
 
-from drop_impact_wet import DropImpactWet
+from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
 
 
 def _film_with_crown(dx, xc, film, crown_half_width, stray_x=None):

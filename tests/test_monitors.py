@@ -77,7 +77,7 @@ def test_default_gas_bound_is_the_impact_compression():
     """Without --max-density-error the gas may be compressed as much as the
     water-hammer pressure rho_l c_l U0 compresses it (4.3 for the drop
     impacts), never less than 1; the option overrides it."""
-    from drop_impact_wet import DropImpactWet
+    from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
     app = _options(DropImpactWet(fname='w'))
     tol = app.max_density_error()
     assert tol['liquid'] == 0.1

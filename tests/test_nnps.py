@@ -160,7 +160,7 @@ def test_adaptive_run_is_bitwise_the_same_with_either_search(run, tmp_path,
     give the same neighbour order, so an adaptive run is bitwise equal;
     also when the fine-cell run uses OpenMP (each particle's sum is still
     in one thread, in the same order)."""
-    from drop_impact_wet import D, DropImpactWet
+    from pysph_adaptive.scenes.drop_impact_wet import D, DropImpactWet
 
     class SmallWet(DropImpactWet):
         width = 8 * D

@@ -87,7 +87,7 @@ def test_total_momentum_conserved_periodic(run, tmp_path, shift):
 def test_wet_film_scene_runs_and_loads(run, tmp_path):
     """The wet-film scene at Level 0 for a few steps: output loads, no NaN,
     mass per phase unchanged, PNG written."""
-    from drop_impact_wet import DropImpactWet
+    from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
     app = run(DropImpactWet(fname='drop_impact_wet'), tmp_path, '--max-steps', 30, '--pfreq', 10)
     app.post_process(app.info_filename)
     files = get_files(str(tmp_path), 'drop_impact_wet')

@@ -52,7 +52,7 @@ def test_fast_drop_ends_cleanly(run, tmp_path):
     impact: it must either finish with finite fields or be stopped by a
     monitor (exit status 3) with a readable last good state and a
     report -- never NaN output or a crash."""
-    from drop_impact_wet import DropImpactWet
+    from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
     app = DropImpactWet(fname='fast')
     try:
         run(app, tmp_path, '--U0', 10, '--level', 0, '--no-adaptive',
@@ -119,7 +119,7 @@ def test_quick_scene_stays_stable(run, tmp_path, scene, variant):
 
 def _run_and_check(run, tmp_path, scene, variant, *more):
     module, cls, which = scene
-    app = getattr(importlib.import_module(module), cls)(fname=module)
+    app = getattr(importlib.import_module('pysph_adaptive.scenes.' + module), cls)(fname=module)
     run(app, tmp_path, '--openmp', *_cr_args(which, variant[1]), *more)
     # The run's extremes, events and wall time, for docs/stability.md.
     (tmp_path / 'summary.json').write_text(json.dumps(app.summary, indent=1))
@@ -145,7 +145,7 @@ def test_drop_to_paper_end_time(run, tmp_path, scene, variant):
     splash, with each adaptive number and the aggressive parameter ends.
     15-50 min per run on 2 cores (docs/stability.md)."""
     module, cls, _ = scene
-    final_time = getattr(importlib.import_module(module), cls).paper[
+    final_time = getattr(importlib.import_module('pysph_adaptive.scenes.' + module), cls).paper[
         'final_time']
     _run_and_check(run, tmp_path, scene, variant, '--tf', final_time)
 
@@ -160,8 +160,8 @@ def test_dry_wall_holds_trapped_gas(run, tmp_path):
     302 m/s below the wall; docs/accuracy_cost.md); with the larger of
     each phase's own and both phases' wall pressure, the default, no gas
     particle gets into the wall and the run ends at 0.25 ms."""
-    from drop_impact_dry import DropImpactDry
-    from pysph_adaptive.drop_impact import D
+    from pysph_adaptive.scenes.drop_impact_dry import DropImpactDry
+    from pysph_adaptive.scenes.drop_impact import D
     cls = type('SmallDropImpactDry', (DropImpactDry,),
                dict(width=8 * D, height=4 * D))
     app = run(cls(fname='dry'), tmp_path, '--openmp', '--no-adaptive',

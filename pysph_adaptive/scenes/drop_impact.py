@@ -12,12 +12,12 @@ phases adapt; everything else is here.
 """
 import numpy as np
 
-from .adaptivity import Box
-from .app import TwoPhaseApplication
-from .domain import domain_manager
-from .layout import hydrostatic_density, lattice, phase_points
-from .scene import SceneEffects
-from .scheme import make_fluid, make_solid
+from ..adaptivity import Box
+from ..app import TwoPhaseApplication
+from ..domain import domain_manager
+from ..layout import hydrostatic_density, lattice, phase_points
+from ..scene import SceneEffects
+from ..scheme import make_fluid, make_solid
 
 #: Particle spacing of the resolution levels of Table 1 (m).
 LEVEL_SPACING = {0: 0.2e-3, 1: 0.1e-3, 2: 0.05e-3, 3: 0.025e-3}
@@ -93,9 +93,8 @@ class DropImpact(TwoPhaseApplication):
     #: 0.21 mm down against 0.02 mm, 0.25 mm in theory), but the unshifted
     #: wet film's liquid exceeds the density monitor at 1.18 ms
     #: (docs/validation.md).
-    defaults = dict(c_liquid=100.0, c_gas=300.0, p_ref=1.0e4, tf=0.25e-3,
-                    adaptive=True, cr_gas=1.2, cr_liquid=1.0, level=1,
-                    coarsest_level=0, drops=1, shift_coeff=1.0)
+    defaults = dict(c_gas=300.0, adaptive=True, cr_gas=1.2, shift_coeff=1.0,
+                    tf=0.25e-3, level=1, coarsest_level=0, drops=1)
     #: The paper's spacings, 0.025-0.2 mm (Level 3 -> 0, Table 1), to its
     #: end time; the adaptive numbers of the paper's figures are the
     #: scenes' defaults or set by the scenes.

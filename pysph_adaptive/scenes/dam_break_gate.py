@@ -1,0 +1,151 @@
+"""Dam break with a lifting gate (Yang & Kong Sec. 4.5); quick default: both phases adaptive 4 -> 16 mm, to the paper's first figure time 0.1 s.
+
+Water H1 = 0.15 m deep and B1 = 0.38 m wide is held by a gate; beyond it
+lies a shallow layer H2 = 0.018 m deep and B2 = 0.76 m wide.  The gate
+lifts at U0 = 1 m/s (``--gate-speed``) from t = 0 and the water surges over
+the shallow layer in air (the experiment of Janosi et al. 2004).  The tank
+is 0.3 m high and closed by solid walls; the gate, 16 mm thick (a whole
+number of spacings, ``GATE_THICKNESS``), slides up through a slot in the
+lid and stops when its lower edge is level with the lid (t = 0.3 s at
+1 m/s), where it closes the slot: the gas the rising gate draws after it
+stays in the tank.  Both phases adapt around the liquid-gas interface with
+C_r = 1.2 between ``--dx`` and ``--dx-max`` (paper: 1 to 8 mm, ``--size
+paper``; medium: 3 to 12 mm).
+
+Run::
+
+    python examples/dam_break_gate.py --openmp                   # quick, 0.1 s
+    python examples/dam_break_gate.py --openmp --tf 0.6          # quick size to the paper's end
+    python examples/dam_break_gate.py --openmp --size medium     # 3 -> 12 mm, 0.6 s
+    python examples/dam_break_gate.py --openmp --no-adaptive --dx 0.004
+
+Scene defaults beyond the paper (docs/parameters.md): the continuity form
+``--continuity-across volume`` (with ``lighter`` gas enters the 18 mm
+shallow layer and the run diverges at t = 2.7 ms) and particle shifting
+(``--shift-coeff 1``; without it the flat surface of the shallow layer
+goes unstable at t = 0.040 s).
+
+Choices the paper leaves open: c_l = 40 m/s (about 16 x 2 sqrt(g H1), so
+density errors stay near 1 %; the gas sets the time step, so a stiffer
+liquid costs nothing), c_g = 100 m/s, p_r = 1e4 Pa, tank height 0.3 m,
+gate thickness.
+
+Measured: the surge-front position past the gate against time and the
+highest liquid point (``results.json``); ``benchmarks/validate.py --scene
+dam`` holds the front's speed against Stoker's wet-bed bore.
+"""
+import numpy as np
+
+from ..scheme import make_solid
+from .tank import G, TankScene
+
+H1, B1 = 0.15, 0.38      # deep water behind the gate (m)
+H2, B2 = 0.018, 0.76     # shallow water beyond it (m)
+HEIGHT = 0.3             # tank height (m)
+GATE_THICKNESS = 0.016   # gate thickness (m), as in the peer code's set-up
+#: Particle spacing of the resolution levels (8/4/2/1 mm), m.
+LEVEL_SPACING = {0: 0.008, 1: 0.004, 2: 0.002, 3: 0.001}
+
+
+class DamBreakGate(TankScene):
+    title = 'Dam break with a lifting gate'
+    defaults = dict(c_liquid=40.0, adaptive=True, cr_gas=1.2, cr_liquid=1.2,
+                    continuity_across='volume', shift_coeff=1.0, tf=0.1)
+    #: The paper: 1 to 8 mm, both phases adaptive with C_r = 1.2, to 0.6 s.
+    paper = dict(dx=0.001, dx_max=0.008, final_time=0.6)
+    #: 3 to 12 mm to the paper's end time.
+    medium = dict(dx=0.003, dx_max=0.012, final_time=0.6)
+    figure_times = (0.1, 0.2, 0.3, 0.4)
+    height = HEIGHT
+    levels = LEVEL_SPACING
+    dx_default, dx_max_default = 0.004, 0.016
+    dx_what = 'interface, gate'
+    dx_limit = (H2 / 3, 'three rows in the shallow layer')
+    dx_max_limit = H1 / 5
+
+    def add_tank_options(self, group):
+        group.add_argument('--gate-speed', type=float, default=1.0,
+                           dest='gate_speed', help='Lifting speed of the '
+                           'gate, m/s, > 0 (default %(default)s).')
+
+    def consume_tank_options(self):
+        o = self.options
+        if not o.gate_speed > 0:
+            raise ValueError('gate-speed must be > 0 m/s, got %r'
+                             % o.gate_speed)
+        # a whole number of layers, as close to GATE_THICKNESS as may be
+        self.gate_layers = max(int(round(GATE_THICKNESS / o.dx)), 1)
+        self.gate_thickness = self.gate_layers * o.dx
+        self.gate_x = (B1, B1 + self.gate_thickness)
+        self.width = B1 + self.gate_thickness + B2
+
+    def solids(self):
+        return {'gate': 'prescribed'}
+
+    def in_gate_slot(self, q):
+        return (q[:, 0] > self.gate_x[0]) & (q[:, 0] < self.gate_x[1])
+
+    def fluid_region(self, q):
+        return ~self.in_gate_slot(q)
+
+    def is_liquid(self, q):
+        x0, x1 = self.gate_x
+        return (((q[:, 0] < x0) & (q[:, 1] < H1)) |
+                ((q[:, 0] > x1) & (q[:, 1] < H2)))
+
+    def liquid_surface(self, q):
+        return np.where(q[:, 0] < self.gate_x[0], H1, H2)
+
+    def create_particles(self):
+        o = self.options
+        arrays = self.fluid_arrays()
+        wx, _ = self.wall_points()
+        arrays.append(self.wall_array(
+            keep=~(self.in_gate_slot(wx) & (wx[:, 1] > HEIGHT))))
+        # The gate spans the tank and the lid's slot (wall thickness above)
+        # and one tank height more: it lifts until its lower edge is level
+        # with the lid (create_tools) and then closes the slot, so no gas
+        # leaves through it.
+        top = wx[:, 1].max() + 0.5 * o.dx
+        nx = self.gate_layers
+        ny = int(np.ceil((top + HEIGHT) / o.dx))
+        gx, gy = np.meshgrid(self.gate_x[0] + (np.arange(nx) + 0.5) * o.dx,
+                             (np.arange(ny) + 0.5) * o.dx)
+        arrays.append(make_solid('gate', gx.ravel(), gy.ravel(), o.dx,
+                                 v=o.gate_speed))
+        self.gate_x0 = gx.ravel().copy()
+        self.gate_y0 = gy.ravel().copy()
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def create_tools(self):
+        from ..tools import StopPrescribedMotion
+        tools = super(DamBreakGate, self).create_tools()
+        gate = next(pa for pa in self.particles if pa.name == 'gate')
+        # The gate's lower edge starts on the floor (y = 0) and stops level
+        # with the lid (y = HEIGHT), at t = HEIGHT / gate speed.
+        start = np.c_[self.gate_x0, self.gate_y0, np.zeros_like(self.gate_y0)]
+        self.gate_stop = StopPrescribedMotion(
+            gate, HEIGHT, start=start, velocity=(0.0, self.options.gate_speed,
+                                                 0.0))
+        return [self.gate_stop] + tools
+
+    def reference_speed(self):
+        return max(2 * np.sqrt(G * H1), self.options.gate_speed)
+
+    def measure(self, arrays, t):
+        """Surge front: how far past the gate the liquid reaches above
+        twice the shallow depth (NaN before the surge forms); and the
+        highest liquid point."""
+        liq = arrays['liquid']
+        x, y = liq.get('x'), liq.get('y')
+        past = (x > self.gate_x[1]) & (y > 2 * H2)
+        front = (x[past].max() - self.gate_x[1]) if past.any() else np.nan
+        return {'surge_front_m': front, 'max_height_m': float(y.max())}
+
+    def measure_label(self):
+        return 'surge front past the gate, highest liquid (m)'
+
+
+if __name__ == '__main__':
+    DamBreakGate().run_scene()

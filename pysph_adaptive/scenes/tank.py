@@ -1,0 +1,170 @@
+"""Base of the closed-tank scenes (the cylinder's water entry, the dam
+break): water under air in a tank with solid walls, under gravity, both
+phases adaptive around their interface between ``--dx`` and ``--dx-max``.
+
+A tank scene gives its geometry (class attributes and
+:meth:`TankScene.fluid_region`, :meth:`TankScene.is_liquid`,
+:meth:`TankScene.liquid_surface`), its solids beyond the tank's walls and
+its measures; this class adds the spacing options (``--dx``,
+``--dx-max``, ``--level``, ``--coarsest-level``), checks them, lays out
+both phases in hydrostatic equilibrium and builds the walls.
+"""
+import numpy as np
+
+from ..adaptivity import Box
+from ..app import TwoPhaseApplication
+from ..layout import hydrostatic_density, phase_points, tank_walls
+from ..scene import SceneEffects
+from ..scheme import make_fluid, make_solid
+
+G = 9.81
+
+
+class TankScene(TwoPhaseApplication):
+    """Two phases in a closed tank ``width`` x ``height`` under gravity."""
+
+    length_unit = (1.0, 'm')
+    time_unit = (1.0, 's')
+    #: Tank size (m).
+    width = 1.0
+    height = 1.0
+    #: Resolution levels: level -> spacing (m).
+    levels = {}
+    #: Default finest and coarsest spacing (m) and what the finest
+    #: spacing resolves (for ``--help``).
+    dx_default = 0.005
+    dx_max_default = 0.02
+    dx_what = 'interface'
+    #: Largest finest spacing (m) and why.
+    dx_limit = (np.inf, '')
+    #: Largest coarsest spacing (m).
+    dx_max_limit = np.inf
+
+    # -- to be provided by tank scenes ---------------------------------
+    def solids(self):
+        """``{name: motion}`` of the solids besides ``'wall'``."""
+        return {}
+
+    def fluid_region(self, q):
+        """Which lattice points ``q`` (n, 2) are fluid (not in a body)."""
+        return np.ones(len(q), dtype=bool)
+
+    def is_liquid(self, q):
+        """Which fluid points are liquid."""
+        raise NotImplementedError
+
+    def liquid_surface(self, q):
+        """Height (m) of the liquid's free surface above liquid points
+        ``q``, for the hydrostatic density."""
+        raise NotImplementedError
+
+    def add_tank_options(self, group):
+        """The scene's own options."""
+
+    def consume_tank_options(self):
+        """Read and check the scene's own options (raise ValueError)."""
+
+    # -- spacing options -------------------------------------------------
+    def add_scene_options(self, group):
+        levels = self.levels
+        group.add_argument('--dx', type=float, default=self.dx_default,
+                           dest='dx', help='Finest particle spacing (%s), m '
+                           '(default %%(default)s).' % self.dx_what)
+        group.add_argument('--dx-max', type=float,
+                           default=self.dx_max_default, dest='dx_max',
+                           help='Coarsest spacing of the adaptive phases, '
+                           'm, >= --dx (default %(default)s).')
+        group.add_argument('--level', type=int, default=None, dest='level',
+                           help='Set --dx to resolution level N (%s).' %
+                           ', '.join('%d: %g mm' % (k, v * 1e3)
+                                     for k, v in sorted(levels.items())))
+        group.add_argument('--coarsest-level', type=int, default=None,
+                           dest='coarsest_level', help='Set --dx-max to '
+                           'level N.')
+        self.add_tank_options(group)
+
+    def consume_scene_options(self):
+        o = self.options
+        for name, dest in (('level', 'dx'), ('coarsest-level', 'dx_max')):
+            lev = getattr(o, name.replace('-', '_'))
+            if lev is None:
+                continue
+            if lev not in self.levels:
+                raise ValueError('%s must be one of %s, got %r' % (
+                    name, ', '.join(map(str, sorted(self.levels))), lev))
+            setattr(o, dest, self.levels[lev])
+        if o.level is not None and o.coarsest_level is None and \
+                o.dx_max < o.dx:
+            o.dx_max = o.dx
+        limit, why = self.dx_limit
+        if not 0 < o.dx <= limit * (1 + 1e-9):
+            raise ValueError('dx (finest spacing) must be in (0, %g] m (%s),'
+                             ' got %r' % (limit, why, o.dx))
+        if not o.dx <= o.dx_max <= self.dx_max_limit:
+            raise ValueError('dx-max must be in [dx = %g, %g] m, got %r'
+                             % (o.dx, self.dx_max_limit, o.dx_max))
+        self.dx = o.dx
+        self.consume_tank_options()
+
+    # -- the scene -------------------------------------------------------
+    def scene_effects(self):
+        o = self.options
+        adaptive = self.adaptive_specs({'gas': (o.dx, o.dx_max),
+                                        'liquid': (o.dx, o.dx_max)})
+        solids = dict(wall='fixed', **self.solids())
+        return SceneEffects(
+            phases=('liquid', 'gas'), gravity=(0.0, -G, 0.0),
+            viscosity=o.viscosity, repulsion=o.repulsion,
+            shepard_every=o.shepard_every, h_update=o.h_update,
+            solids=solids, adaptive=adaptive)
+
+    def fluid_arrays(self):
+        """The liquid and gas arrays on the adaptive lattice, each in
+        hydrostatic equilibrium: the gas under its own weight from the
+        lid down, the liquid under the air above its surface and its own
+        weight."""
+        o = self.options
+        box = Box(2, lo=(0.0, 0.0), hi=(self.width, self.height))
+        layout, self.n_reference = phase_points(
+            (0.0, 0.0), (self.width, self.height), o.dx, self.fluid_region,
+            self.is_liquid, self.effects.adaptive, box)
+        arrays, uid = [], 0
+        gas_pp = self.phase_props['gas']
+        for ph in ('liquid', 'gas'):
+            pts, ds = layout[ph]
+            pp = self.phase_props[ph]
+            pa = make_fluid(ph, pts[:, 0], pts[:, 1], ds, pp, uid_start=uid)
+            uid += len(pts)
+            if ph == 'liquid':
+                surface = self.liquid_surface(pts)
+                p_air = gas_pp.rho_ref * G * (self.height - surface)
+                pa.rho[:] = hydrostatic_density(pts[:, 1], surface,
+                                                pp.rho_ref, pp.c, G, p_air)
+            else:
+                pa.rho[:] = hydrostatic_density(pts[:, 1], self.height,
+                                                pp.rho_ref, pp.c, G)
+            arrays.append(pa)
+        return arrays
+
+    def wall_points(self):
+        """Points and spacings of the tank's walls (fine layers next to the
+        fluid, coarse beyond, to the coarsest particle's support)."""
+        o = self.options
+        return tank_walls((0.0, 0.0), (self.width, self.height), o.dx,
+                          o.dx_max)
+
+    def wall_array(self, keep=None):
+        """The ``'wall'`` array (the points where ``keep``, if given)."""
+        wx, wds = self.wall_points()
+        if keep is None:
+            keep = np.ones(len(wx), dtype=bool)
+        return make_solid('wall', wx[keep, 0], wx[keep, 1], wds[keep])
+
+    def default_pfreq(self):
+        return 500
+
+    def fluid_bounds(self):
+        return ((0.0, 0.0), (self.width, self.height))
+
+    def create_domain(self):
+        return None
