@@ -790,3 +790,29 @@ class AdaptiveResolution(Tool):
         if step % every == 0:
             self.record(solver.t + solver.dt, step)
             self.write()
+
+
+def adaptive_specs(options, ranges, dim):
+    """Adaptivity per phase from a run's options.
+
+    ``ranges`` maps each phase the scene may adapt to its ``(ds_min,
+    ds_max)``.  A phase adapts if ``--adaptive`` is on and its
+    ``--cr-<phase>`` is above 1; the merge threshold is ``--gamma-m`` or,
+    by default, :func:`hysteresis_gamma_m`.  Returns ``{phase:
+    AdaptivePhase}`` (validated).
+    """
+    specs = {}
+    if not options.adaptive:
+        return specs
+    for ph, (ds_min, ds_max) in ranges.items():
+        cr = getattr(options, 'cr_' + ph)
+        if cr <= 1.0:
+            continue
+        gamma_m = options.gamma_m
+        if gamma_m is None:
+            gamma_m = hysteresis_gamma_m(cr, dim)
+        specs[ph] = AdaptivePhase(
+            ds_min=ds_min, ds_max=ds_max, cr=cr, gamma_s=options.gamma_s,
+            gamma_m=gamma_m, lam=options.split_lambda,
+            band_k=options.band_k).validate(ph)
+    return specs

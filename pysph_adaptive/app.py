@@ -23,20 +23,10 @@ import time
 from pysph.solver.application import Application
 
 from . import monitors
-from .options import OPTIONS, SIZES, add_options, check_options  # noqa
+from .options import (AS_PRINTED, OPTIONS, SIZES, add_options,  # noqa
+                      check_options, output_times)
 from .scene import SceneEffects, default_gas, default_liquid
 from .scheme import YangKongScheme
-
-
-#: ``--scheme-as-printed``: each term that is not in the paper set to the
-#: paper's form.  Continuity across phases as Eq. (11) (``mass``), the
-#: momentum pressures of Eq. (12) as they are (``signed``), each phase's
-#: wall pressure from its own particles (``per-phase``), no particle
-#: shifting, the merge threshold gamma_m = 0.7 of Sec. 3.2 and merging
-#: at every split/merge pass.
-AS_PRINTED = dict(continuity_across='mass', cross_phase_pressure='signed',
-                  wall_pressure='per-phase', shift_coeff=0.0, gamma_m=0.7,
-                  merge_every=1)
 
 
 def _preset_text(preset):
@@ -169,29 +159,11 @@ class TwoPhaseApplication(Application):
         resume(self, self._restart_data)
 
     def adaptive_specs(self, ranges):
-        """Adaptivity per phase from the options.
-
-        ``ranges`` maps each phase the scene may adapt to its
-        ``(ds_min, ds_max)``.  A phase adapts if ``--adaptive`` is on and its
-        ``--cr-<phase>`` is above 1; returns ``{phase: AdaptivePhase}``.
-        """
-        from .adaptivity import AdaptivePhase, hysteresis_gamma_m
-        o = self.options
-        specs = {}
-        if not o.adaptive:
-            return specs
-        for ph, (ds_min, ds_max) in ranges.items():
-            cr = getattr(o, 'cr_' + ph)
-            if cr <= 1.0:
-                continue
-            gamma_m = o.gamma_m
-            if gamma_m is None:
-                gamma_m = hysteresis_gamma_m(cr, self.scheme.dim)
-            specs[ph] = AdaptivePhase(
-                ds_min=ds_min, ds_max=ds_max, cr=cr, gamma_s=o.gamma_s,
-                gamma_m=gamma_m, lam=o.split_lambda,
-                band_k=o.band_k).validate(ph)
-        return specs
+        """``{phase: AdaptivePhase}`` from the options, for the phases of
+        ``ranges`` (phase -> ``(ds_min, ds_max)``) the scene may adapt
+        (:func:`pysph_adaptive.adaptivity.adaptive_specs`)."""
+        from .adaptivity import adaptive_specs
+        return adaptive_specs(self.options, ranges, self.scheme.dim)
 
     def _tool(self, cls):
         """The run's tool of class ``cls``, or ``None``."""
@@ -215,16 +187,10 @@ class TwoPhaseApplication(Application):
         if not (math.isfinite(tf) and tf > 0):
             self._fail('tf (end time) must be finite and > 0 s, got %r' % tf)
         try:
-            times = [float(t) for t in self.options.output_at_times.split(',')
-                     if t.strip()]
-        except ValueError:
-            self._fail('output-at-times must be comma-separated times in s, '
-                       'got %r' % self.options.output_at_times)
-        if any(not 0 < t <= tf for t in times):
-            self._fail('output-at-times must lie in (0, tf = %g] s, got %r'
-                       % (tf, times))
-        if not self.options.output_at_times:
-            times = [t for t in self.figure_times if 0 < t <= tf]
+            times = output_times(self.options.output_at_times, tf,
+                                 self.figure_times)
+        except ValueError as exc:
+            self._fail(str(exc))
         self.scheme.configure_solver(tf=tf, dt=self.initial_dt(),
                                      pfreq=self.default_pfreq(),
                                      output_at_times=times)
@@ -249,24 +215,12 @@ class TwoPhaseApplication(Application):
         """``(lo, hi)`` the fluid must stay in, or ``None``."""
         return None
 
-    def default_max_speed(self):
-        """The monitor's speed limit without ``--max-speed`` (m/s); see
-        :func:`pysph_adaptive.monitors.default_max_speed`."""
-        return monitors.default_max_speed(self.reference_speed(),
-                                          getattr(self, 'phase_props', {}))
-
     def max_density_error(self):
-        """``{phase: bound}`` of the density monitor:
-        ``--max-density-error`` if given, else
-        :data:`~pysph_adaptive.monitors.LIQUID_DENSITY_ERROR` and
-        :func:`~pysph_adaptive.monitors.default_gas_density_error`."""
-        given = self.options.max_density_error
-        if given is not None:
-            return dict(zip(('liquid', 'gas'), given))
-        return dict(liquid=monitors.LIQUID_DENSITY_ERROR,
-                    gas=monitors.default_gas_density_error(
-                        self.reference_speed(),
-                        getattr(self, 'phase_props', {})))
+        """``{phase: bound}`` of the density monitor
+        (:func:`pysph_adaptive.monitors.density_bounds`)."""
+        return monitors.density_bounds(self.options.max_density_error,
+                                       self.reference_speed(),
+                                       getattr(self, 'phase_props', {}))
 
     def create_tools(self):
         from .viewing import write_mayavi_config
@@ -282,18 +236,7 @@ class TwoPhaseApplication(Application):
                 radius_scale=self.solver.kernel.radius_scale))
         tools += list(self.scheme.get_tools(self))
         if o.monitor:
-            from .monitors import StabilityMonitor
-            max_speed = o.max_speed
-            if max_speed is None:
-                max_speed = self.default_max_speed()
-            tol = self.max_density_error()
-            tools.append(StabilityMonitor(
-                self, {ph: pp.rho_ref for ph, pp in self.phase_props.items()},
-                {ph: tol[ph] for ph in self.phase_props},
-                max_speed, bounds=self.fluid_bounds(),
-                every=o.monitor_every, dim=self.scheme.dim,
-                margin=0.5 * getattr(self, 'dx', 0.0),
-                mixing_open_angle=o.mixing_open_angle))
+            tools.append(monitors.monitor_for(self))
         return tools
 
     def stability_monitor(self):
@@ -303,33 +246,17 @@ class TwoPhaseApplication(Application):
         return self._tool(StabilityMonitor)
 
     def linked_list_class(self):
-        """The linked-list search class this run uses: the fine-cell one
-        (``--nnps-cells fine``, the default) or PySPH's
-        ``LinkedListNNPS`` (``--nnps-cells coarsest``); ``None`` for
-        another ``--nnps``.  The run's search (:meth:`create_nnps`) and the
-        Shepard filter's evaluator both take it."""
-        o = self.options
-        if o.nnps != 'll':
-            return None
-        if o.nnps_cells == 'fine':
-            from .nnps import fine_cell_nnps_class
-            return fine_cell_nnps_class()
-        from pysph.base.linked_list_nnps import LinkedListNNPS
-        return LinkedListNNPS
+        """The linked-list search class of this run
+        (:func:`pysph_adaptive.nnps.linked_list_class`)."""
+        from .nnps import linked_list_class
+        return linked_list_class(self.options)
 
     def create_nnps(self):
         """The fine-cell linked-list search (``--nnps-cells fine``, for the
         default ``--nnps ll``); ``None`` lets PySPH build the search the
         options ask for."""
-        o = self.options
-        if o.nnps != 'll' or o.nnps_cells != 'fine':
-            return None
-        return self.linked_list_class()(
-            dim=self.solver.dim, particles=self.particles,
-            radius_scale=self.solver.kernel.radius_scale,
-            domain=self.domain, fixed_h=self.solver.fixed_h or o.fixed_h,
-            cache=o.cache_nnps, sort_gids=o.sort_gids,
-            cell_rule=o.nnps_cell_rule)
+        from .nnps import fine_cell_nnps
+        return fine_cell_nnps(self)
 
     # -- results ----------------------------------------------------------
     def measure(self, arrays, t):
@@ -340,7 +267,6 @@ class TwoPhaseApplication(Application):
     def measure_label(self):
         """Axis label of the measured quantities' plot."""
         return ''
-
 
     def post_process(self, info_fname):
         """Write the scene's results and pictures

@@ -111,6 +111,32 @@ def default_gas_density_error(reference_speed, phase_props):
                      p_impact / (gas.rho_ref * gas.c**2)))
 
 
+def density_bounds(given, reference_speed, phase_props):
+    """``{phase: bound}`` of the density monitor: ``given`` (liquid, gas)
+    if not ``None``, else ``LIQUID_DENSITY_ERROR`` and
+    :func:`default_gas_density_error`."""
+    if given is not None:
+        return dict(zip(('liquid', 'gas'), given))
+    return dict(liquid=LIQUID_DENSITY_ERROR,
+                gas=default_gas_density_error(reference_speed, phase_props))
+
+
+def monitor_for(app):
+    """The :class:`StabilityMonitor` of a scene's run, with the limits of
+    its options or their defaults."""
+    o = app.options
+    max_speed = o.max_speed
+    if max_speed is None:
+        max_speed = default_max_speed(app.reference_speed(), app.phase_props)
+    tol = app.max_density_error()
+    return StabilityMonitor(
+        app, {ph: pp.rho_ref for ph, pp in app.phase_props.items()},
+        {ph: tol[ph] for ph in app.phase_props}, max_speed,
+        bounds=app.fluid_bounds(), every=o.monitor_every,
+        dim=app.scheme.dim, margin=0.5 * getattr(app, 'dx', 0.0),
+        mixing_open_angle=o.mixing_open_angle)
+
+
 def check_settings(max_speed, max_density_error, every,
                    mixing_open_angle=MIXING_OPEN_ANGLE):
     """Validate monitor limits (before any compile); raises ``ValueError``

@@ -19,3 +19,29 @@ def fine_cell_nnps_class():
             'pysph.base.nnps_base', 'pysph.base.linked_list_nnps']
         ).FineCellNNPS
     return _CLASS
+
+
+def linked_list_class(options):
+    """The linked-list search class a run uses: the fine-cell one
+    (``--nnps-cells fine``, the default) or PySPH's ``LinkedListNNPS``
+    (``--nnps-cells coarsest``); ``None`` for another ``--nnps``.  The
+    run's search and the Shepard filter's evaluator both take it."""
+    if options.nnps != 'll':
+        return None
+    if options.nnps_cells == 'fine':
+        return fine_cell_nnps_class()
+    from pysph.base.linked_list_nnps import LinkedListNNPS
+    return LinkedListNNPS
+
+
+def fine_cell_nnps(app):
+    """The fine-cell search of a run (``--nnps ll --nnps-cells fine``), or
+    ``None`` for any other search (PySPH builds it)."""
+    o = app.options
+    if o.nnps != 'll' or o.nnps_cells != 'fine':
+        return None
+    return fine_cell_nnps_class()(
+        dim=app.solver.dim, particles=app.particles,
+        radius_scale=app.solver.kernel.radius_scale, domain=app.domain,
+        fixed_h=app.solver.fixed_h or o.fixed_h, cache=o.cache_nnps,
+        sort_gids=o.sort_gids, cell_rule=o.nnps_cell_rule)

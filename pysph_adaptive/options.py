@@ -41,6 +41,15 @@ NNPS_CELLS = ('fine', 'coarsest')
 NNPS_CELL_RULES = ('cost', 'divide')
 #: Run sizes of every scene (``--size``).
 SIZES = ('quick', 'medium', 'paper')
+#: ``--scheme-as-printed``: each term that is not in the paper set to the
+#: paper's form.  Continuity across phases as Eq. (11) (``mass``), the
+#: momentum pressures of Eq. (12) as they are (``signed``), each phase's
+#: wall pressure from its own particles (``per-phase``), no particle
+#: shifting, the merge threshold gamma_m = 0.7 of Sec. 3.2 and merging
+#: at every split/merge pass.
+AS_PRINTED = dict(continuity_across='mass', cross_phase_pressure='signed',
+                  wall_pressure='per-phase', shift_coeff=0.0, gamma_m=0.7,
+                  merge_every=1)
 #: Default of ``--mixing-open-angle`` (degrees).
 MIXING_OPEN_ANGLE = 120.0
 
@@ -368,3 +377,18 @@ def markdown_table(overrides=None):
             flag, meaning.replace('|', '\\|'), allowed,
             opt.markdown_default(overrides.get(opt.dest))))
     return '\n'.join(rows) + '\n'
+
+
+def output_times(text, tf, figure_times=()):
+    """The output times of ``--output-at-times`` (comma-separated, s), or
+    the figure times up to ``tf`` if it is empty; ``ValueError`` naming
+    the option unless every time is in (0, tf]."""
+    try:
+        times = [float(t) for t in text.split(',') if t.strip()]
+    except ValueError:
+        raise ValueError('output-at-times must be comma-separated times in '
+                         's, got %r' % text)
+    if any(not 0 < t <= tf for t in times):
+        raise ValueError('output-at-times must lie in (0, tf = %g] s, got %r'
+                         % (tf, times))
+    return times if text.strip() else [t for t in figure_times if 0 < t <= tf]

@@ -323,114 +323,155 @@ class YangKongScheme(Scheme):
         return self.shift_phases if self.shift_coeff > 0 else ()
 
     def get_equations(self):
+        """The groups of the declared effects: the state equation, the
+        wall pressures (with solids), then every fluid's and rigid body's
+        rates of change."""
         fx = self.effects
-        fluids = list(fx.phases)
-        solids = fx.solid_names
-        g = fx.gravity or (0.0, 0.0, 0.0)
-
-        eos = [eq.StateEquation(dest=f, sources=None) for f in fluids]
-        if fx.repulsion:
-            eos += [eq.VolumeSpacing(dest=f, sources=None, dim=self.dim)
-                    for f in fluids]
-        groups = [Group(equations=eos, real=False, name='state_equation')]
-
-        if solids:
-            wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
-                                         gx=g[0], gy=g[1], gz=g[2],
-                                         p_ref=self.p_ref)
-                    for s in solids for f in fluids]
-            groups.append(Group(equations=wall, real=False,
-                                name='wall_pressure'))
-            mode = self.wall_pressure_mode()
-            if mode != 'per-phase':
-                both = [eq.BothPhasesWallPressure(dest=s, p_ref=self.p_ref)
-                        for s in solids]
-                if mode == 'larger':
-                    both += [eq.LargerWallPressure(dest=s, sources=None)
-                             for s in solids]
-                groups.append(Group(equations=both, real=False,
-                                    name='both_phases_wall_pressure'))
-
-        p_b = self.p_ref if self.momentum_pressure == 'gauge' else 0.0
+        groups = [self._state_group()]
+        if fx.solid_names:
+            groups += self._wall_groups()
         forces = []
-        for f in fluids:
-            others = [o for o in fluids if o != f]
-            if self.continuity_across == 'mass':
-                forces.append(eq.ContinuityEquation(dest=f, sources=fluids))
-            else:
-                forces.append(eq.ContinuityEquation(dest=f, sources=[f]))
-                heavier = all(self.phase_props[f].rho_ref >
-                              self.phase_props[o].rho_ref for o in others)
-                if self.continuity_across == 'one-way' and heavier:
-                    others = []
-                if others:
-                    cls = (eq.ContinuityOtherPhase if self.continuity_across
-                           == 'volume' else eq.ContinuityOtherPhaseLighter)
-                    forces.append(cls(dest=f, sources=others))
-            if solids:
-                forces.append(eq.ContinuitySolid(dest=f, sources=solids))
-            unlike = [o for o in fluids if o != f]
-            if unlike and self.cross_phase_pressure == 'no-tension':
-                forces.append(eq.MomentumPressure(dest=f, sources=[f],
-                                                  p_b=p_b))
-                forces.append(eq.MomentumPressureNoTension(
-                    dest=f, sources=unlike, p_b=p_b))
-            else:
-                forces.append(eq.MomentumPressure(dest=f, sources=fluids,
-                                                  p_b=p_b))
-            if unlike and self.interface_eps > 0:
-                forces.append(eq.InterfacePressureRepulsion(
-                    dest=f, sources=unlike, eps=self.interface_eps))
-            if solids:
-                forces.append(eq.MomentumPressureSolid(
-                    dest=f, sources=solids, slot=self.wall_slot(f), p_b=p_b))
-            if fx.artificial_viscosity:
-                forces.append(eq.MonaghanArtificialViscosity(dest=f,
-                                                             sources=fluids))
-            if fx.viscosity:
-                forces.append(eq.PhysicalViscosity(dest=f, sources=fluids))
-                if solids:
-                    forces.append(eq.PhysicalViscositySolid(dest=f,
-                                                            sources=solids))
-            if fx.repulsion:
-                forces.append(eq.CloseParticleRepulsion(
-                    dest=f, sources=fluids, chi=self.chi, zeta=self.zeta,
-                    eps=self.eps, p_ref=self.p_ref))
-            if fx.gravity is not None:
-                forces.append(eq.Gravity(dest=f, sources=None, gx=g[0],
-                                         gy=g[1], gz=g[2]))
-            if fx.h_update != 'constant':
-                if self.neighbour_count == 'smooth':
-                    forces.append(eq.SmoothNeighbourCount(
-                        dest=f, sources=fluids + solids, dim=self.dim))
-                else:
-                    forces.append(eq.NeighbourCount(dest=f,
-                                                    sources=fluids + solids))
-                cls = (eq.SmoothingLengthYangKong if fx.h_update == 'eq9'
-                       else eq.SmoothingLengthHernquistKatz)
-                forces.append(cls(dest=f, sources=None, n_ref=self.n_ref,
-                                  dim=self.dim))
-            if f in self.shifted_phases():
-                forces.append(eq.ShiftConcentrationGradient(dest=f,
-                                                            sources=fluids))
-                if solids:
-                    forces.append(eq.ShiftConcentrationGradientSolid(
-                        dest=f, sources=solids))
-                forces.append(eq.ParticleShift(
-                    dest=f, sources=None, coeff=self.shift_coeff))
+        for f in fx.phases:
+            forces += self._continuity(f) + self._momentum(f)
+            forces += self._smoothing_length(f) + self._shifting(f)
             forces.append(eq.TimeStepLimit(
                 dest=f, sources=None, c_acoustic=self.cfl,
                 c_force=self.cfl_force, c_visc=self.cfl_visc))
+        forces += self._rigid_bodies()
+        groups.append(Group(equations=forces, real=True, name='forces'))
+        return groups
+
+    def _gravity(self):
+        return self.effects.gravity or (0.0, 0.0, 0.0)
+
+    def _background(self):
+        """p_b of the momentum terms: p_r with gauge pressure, else 0."""
+        return self.p_ref if self.momentum_pressure == 'gauge' else 0.0
+
+    def _state_group(self):
+        fluids = list(self.effects.phases)
+        eos = [eq.StateEquation(dest=f, sources=None) for f in fluids]
+        if self.effects.repulsion:
+            eos += [eq.VolumeSpacing(dest=f, sources=None, dim=self.dim)
+                    for f in fluids]
+        return Group(equations=eos, real=False, name='state_equation')
+
+    def _wall_groups(self):
+        fx, g = self.effects, self._gravity()
+        wall = [eq.SolidWallPressure(dest=s, sources=[f], slot=fx.slot(f),
+                                     gx=g[0], gy=g[1], gz=g[2],
+                                     p_ref=self.p_ref)
+                for s in fx.solid_names for f in fx.phases]
+        groups = [Group(equations=wall, real=False, name='wall_pressure')]
+        mode = self.wall_pressure_mode()
+        if mode != 'per-phase':
+            both = [eq.BothPhasesWallPressure(dest=s, p_ref=self.p_ref)
+                    for s in fx.solid_names]
+            if mode == 'larger':
+                both += [eq.LargerWallPressure(dest=s, sources=None)
+                         for s in fx.solid_names]
+            groups.append(Group(equations=both, real=False,
+                                name='both_phases_wall_pressure'))
+        return groups
+
+    def _continuity(self, f):
+        """Eq. (11) for phase ``f``, across phases in the chosen form."""
+        fluids, solids = list(self.effects.phases), self.effects.solid_names
+        others = [o for o in fluids if o != f]
+        if self.continuity_across == 'mass':
+            terms = [eq.ContinuityEquation(dest=f, sources=fluids)]
+        else:
+            terms = [eq.ContinuityEquation(dest=f, sources=[f])]
+            heavier = all(self.phase_props[f].rho_ref >
+                          self.phase_props[o].rho_ref for o in others)
+            if self.continuity_across == 'one-way' and heavier:
+                others = []
+            if others:
+                cls = (eq.ContinuityOtherPhase if self.continuity_across
+                       == 'volume' else eq.ContinuityOtherPhaseLighter)
+                terms.append(cls(dest=f, sources=others))
+        if solids:
+            terms.append(eq.ContinuitySolid(dest=f, sources=solids))
+        return terms
+
+    def _momentum(self, f):
+        """Eq. (12)-(15) and gravity for phase ``f``."""
+        fx, g, p_b = self.effects, self._gravity(), self._background()
+        fluids, solids = list(fx.phases), fx.solid_names
+        unlike = [o for o in fluids if o != f]
+        if unlike and self.cross_phase_pressure == 'no-tension':
+            terms = [eq.MomentumPressure(dest=f, sources=[f], p_b=p_b),
+                     eq.MomentumPressureNoTension(dest=f, sources=unlike,
+                                                  p_b=p_b)]
+        else:
+            terms = [eq.MomentumPressure(dest=f, sources=fluids, p_b=p_b)]
+        if unlike and self.interface_eps > 0:
+            terms.append(eq.InterfacePressureRepulsion(
+                dest=f, sources=unlike, eps=self.interface_eps))
+        if solids:
+            terms.append(eq.MomentumPressureSolid(
+                dest=f, sources=solids, slot=self.wall_slot(f), p_b=p_b))
+        if fx.artificial_viscosity:
+            terms.append(eq.MonaghanArtificialViscosity(dest=f,
+                                                        sources=fluids))
+        if fx.viscosity:
+            terms.append(eq.PhysicalViscosity(dest=f, sources=fluids))
+            if solids:
+                terms.append(eq.PhysicalViscositySolid(dest=f,
+                                                       sources=solids))
+        if fx.repulsion:
+            terms.append(eq.CloseParticleRepulsion(
+                dest=f, sources=fluids, chi=self.chi, zeta=self.zeta,
+                eps=self.eps, p_ref=self.p_ref))
+        if fx.gravity is not None:
+            terms.append(eq.Gravity(dest=f, sources=None, gx=g[0], gy=g[1],
+                                    gz=g[2]))
+        return terms
+
+    def _smoothing_length(self, f):
+        """The neighbour count and Eq. (8) or (9) for phase ``f``."""
+        fx = self.effects
+        if fx.h_update == 'constant':
+            return []
+        sources = list(fx.phases) + fx.solid_names
+        if self.neighbour_count == 'smooth':
+            terms = [eq.SmoothNeighbourCount(dest=f, sources=sources,
+                                             dim=self.dim)]
+        else:
+            terms = [eq.NeighbourCount(dest=f, sources=sources)]
+        cls = (eq.SmoothingLengthYangKong if fx.h_update == 'eq9'
+               else eq.SmoothingLengthHernquistKatz)
+        terms.append(cls(dest=f, sources=None, n_ref=self.n_ref,
+                         dim=self.dim))
+        return terms
+
+    def _shifting(self, f):
+        """Particle shifting of phase ``f`` (if it is shifted)."""
+        if f not in self.shifted_phases():
+            return []
+        solids = self.effects.solid_names
+        terms = [eq.ShiftConcentrationGradient(
+            dest=f, sources=list(self.effects.phases))]
+        if solids:
+            terms.append(eq.ShiftConcentrationGradientSolid(dest=f,
+                                                            sources=solids))
+        terms.append(eq.ParticleShift(dest=f, sources=None,
+                                      coeff=self.shift_coeff))
+        return terms
+
+    def _rigid_bodies(self):
+        """The fluid's force on each rigid body and its motion."""
+        fx, g, p_b = self.effects, self._gravity(), self._background()
+        terms = []
         for body, motion in fx.solids.items():
             if motion != 'rigid':
                 continue
-            forces.extend(eq.FluidPressureForceOnSolid(
+            terms.extend(eq.FluidPressureForceOnSolid(
                 dest=body, sources=[f], slot=self.wall_slot(f), p_b=p_b)
-                for f in fluids)
-            forces.append(eq.RigidBodyAcceleration(
+                for f in fx.phases)
+            terms.append(eq.RigidBodyAcceleration(
                 dest=body, sources=None, gx=g[0], gy=g[1], gz=g[2]))
-        groups.append(Group(equations=forces, real=True, name='forces'))
-        return groups
+        return terms
 
     def configure_solver(self, kernel=None, integrator_cls=None,
                          extra_steppers=None, **kw):
