@@ -24,7 +24,7 @@ measured side by side.  This script therefore, in one invocation:
   Level 3 for ``--paper``) for ``--steps`` steps from its initial state;
 * by default (``--interleave 20``) makes the reference and every sample
   each in a process of its own, stepping in turns of 20 steps, one at a
-  time (``accuracy_cost.Turns``), so that a slow spell of a shared
+  time (``pysph_adaptive.benchmarking.Turns``), so that a slow spell of a shared
   machine falls on all of them alike and only a run's own turns are
   timed.  ``--interleave 0`` times them one after another in this
   process, the reference before the first sample and again after the
@@ -67,11 +67,10 @@ import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, HERE)
-sys.path.insert(0, os.path.join(ROOT, 'examples'))
 
-from accuracy_cost import machine, run_one  # noqa: E402
-from step_profile import PARTS, parts_per_step  # noqa: E402
+from pysph_adaptive.benchmarking import (PARTS, in_turns,  # noqa: E402
+                                         parts_per_step, run_one,
+                                         wet_scene, write_results)
 
 FNAME = 'drop_impact_wet'
 #: Options of the long run that this script sets itself.
@@ -85,7 +84,6 @@ def scene_class(size):
     if size == 'paper':
         from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
         return DropImpactWet
-    from accuracy_cost import wet_scene
     return wet_scene('quick')['cls']
 
 
@@ -179,7 +177,7 @@ def time_steps(cls, label, args, steps, start, openmp, work, profile=False,
     """Wall time per step of ``steps`` steps from iteration ``start``;
     with ``profile``, also the milliseconds per step of each part of a
     step (PySPH's ``--profile``, read as ``benchmarks/step_profile.py``
-    does).  With ``turns`` (an ``accuracy_cost.Turns`` and this run's
+    does).  With ``turns`` (an ``pysph_adaptive.benchmarking.Turns`` and this run's
     index in it), the run steps in turns of ``steps_per_turn`` steps and
     only its own turns are timed."""
     out = os.path.join(work, label.replace(' ', '_').replace('(', '')
@@ -295,12 +293,11 @@ def main(argv=None):
                     opts.steps, it) for it, f in chosen]
     try:
         if opts.interleave > 0:
-            from accuracy_cost import in_turns
             jobs = [('reference', ref_args, opts.steps, 0)] + sample_jobs
             print('long_run_cost: timing %s, in turns of %d steps ...'
                   % (', '.join(j[0] for j in jobs), opts.interleave),
                   flush=True)
-            recs = in_turns(_timed_worker, jobs, (
+            recs = in_turns((os.path.abspath(__file__), '_timed_worker'), jobs, (
                 opts.size, opts.openmp, work, opts.profile,
                 opts.interleave), name='long_run_cost')
             refs = [recs['reference']]
@@ -335,7 +332,7 @@ def main(argv=None):
     speedup = ref_wall / ad_wall
     ideal = ref_parts / ad_parts
     result = dict(
-        run_dir_options=args, openmp=opts.openmp, machine=machine(),
+        run_dir_options=args, openmp=opts.openmp,
         steps_per_sample=opts.steps, reached=dict(
             iteration=last_it, t=float(last['t']), tf=tf,
             finished=bool(tf is not None and float(last['t']) >= tf * (1 -
@@ -353,8 +350,8 @@ def main(argv=None):
         logged=logged_wall_time(opts.run_dir))
     os.makedirs(opts.results, exist_ok=True)
     fname = os.path.join(opts.results, 'long_run_cost_%s.json' % opts.tag)
-    with open(fname, 'w') as fp:
-        json.dump(result, fp, indent=1)
+    write_results(fname, result, ['benchmarks/long_run_cost.py'] +
+                  list(argv if argv is not None else sys.argv[1:]))
     print('%-22s %10s %12s %14s' % ('timed', 'iteration', 'particles',
                                     'wall/step (s)'))
     for s in refs[:1] + samples + refs[1:]:

@@ -18,45 +18,20 @@ more per particle: that is where its efficiency (docs/accuracy_cost.md)
 is lost.  Writes ``benchmarks/results/step_profile_<serial|openmp>.json``.
 """
 import argparse
-import csv
-import json
 import os
-import shutil
 import sys
+import shutil
 import tempfile
-import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
 
-from accuracy_cost import add_step_counter, machine  # noqa: E402
-from nnps_cost import small_wet  # noqa: E402
-
-#: The parts of a step, as PySPH's profile names them (level 0 entries).
-PARTS = (('equations', 'acceleration_eval_0'),
-         ('domain update', 'Integrator.update_domain'),
-         ('neighbour search', 'nnps.update'),
-         ('post-step tools', 'Solver.post_step_callback'))
+from pysph_adaptive.benchmarking import (add_step_counter,
+                                         parts_per_step, small_wet,
+                                         write_results)
 
 RUNS = {'uniform L2': ['--no-adaptive', '--level', '2'],
         'adaptive Cr=1.2': ['--adaptive', '--level', '2',
                             '--coarsest-level', '0', '--cr-gas', '1.2']}
-
-
-def parts_per_step(out, loop_wall, steps):
-    """Milliseconds per step of each of :data:`PARTS`, the rest of the
-    loop and the whole step, from the ``profile_info.csv`` that a run with
-    PySPH's ``--profile`` wrote in ``out``; ``loop_wall`` is the stepping
-    loop's wall time over ``steps`` steps."""
-    with open(os.path.join(out, 'profile_info.csv')) as fp:
-        rows = [r for r in csv.DictReader(fp) if r['level'] == '0']
-    total = {r['function']: float(r['time']) for r in rows}
-    ms = {}
-    for label, name in PARTS:
-        ms[label] = 1e3 * total.get(name, 0.0) / steps
-    ms['rest of the loop'] = 1e3 * loop_wall / steps - sum(ms.values())
-    ms['step'] = 1e3 * loop_wall / steps
-    return ms
 
 
 def profile_run(args, steps, openmp, work):
@@ -107,13 +82,12 @@ def main(argv=None):
                                           u['fluid_particles'],
                                           a['fluid_particles'], ratio_n))
     out = dict(steps=o.steps, openmp=o.openmp, runs=res,
-               particle_ratio=ratio_n, machine=machine(),
-               when=time.strftime('%Y-%m-%d'))
+               particle_ratio=ratio_n)
     os.makedirs(o.results, exist_ok=True)
     fname = os.path.join(o.results, 'step_profile_%s.json' %
                          ('openmp' if o.openmp else 'serial'))
-    with open(fname, 'w') as fp:
-        json.dump(out, fp, indent=1)
+    write_results(fname, out, ['benchmarks/step_profile.py'] +
+                  list(argv if argv is not None else sys.argv[1:]))
     print('wrote', fname)
     return out
 

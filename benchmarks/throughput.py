@@ -23,7 +23,6 @@ table and writes ``benchmarks/results/throughput_<serial|openmp>.json``.
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import time
@@ -34,7 +33,6 @@ ROOT = os.path.dirname(HERE)
 
 def run_case(case, n, steps, openmp, outdir):
     """Set up one case in this process, time solve(); return a dict."""
-    sys.path.insert(0, os.path.join(ROOT, 'examples'))
     argv = ['-d', outdir, '-q', '--max-steps', str(steps),
             '--disable-output']
     if openmp:
@@ -168,18 +166,12 @@ def main():
     nogas = (results['wet_film_no_gas']['seconds']
              / results['wet_film_no_gas']['steps'])
     print('wet film: time per step with gas / liquid only = %.1f' % (gas / nogas))
-    os.makedirs(os.path.join(HERE, 'results'), exist_ok=True)
-    import numpy
-    import pysph
-    meta = dict(cpu_count=os.cpu_count(), mode=mode,
-                omp_num_threads=os.environ.get('OMP_NUM_THREADS'),
-                python=platform.python_version(), numpy=numpy.__version__,
-                pysph=pysph.__version__, machine=platform.machine())
+    from pysph_adaptive.benchmarking import write_results
     fname = os.path.join(HERE, 'results', 'throughput_%s.json' % mode)
-    with open(fname, 'w') as f:
-        json.dump(dict(meta=meta, results=results,
-                       wet_film_step_time_ratio_gas_over_liquid=gas / nogas),
-                  f, indent=2)
+    write_results(fname, dict(mode=mode, results=results,
+                              wet_film_step_time_ratio_gas_over_liquid=gas /
+                              nogas), ['benchmarks/throughput.py'] +
+                  sys.argv[1:])
     print('wrote', fname)
 
 

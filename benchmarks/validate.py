@@ -34,14 +34,14 @@ series, every command line, the commit) and
 import argparse
 import json
 import os
-import platform
 import subprocess
 import sys
 import time
 
 import numpy as np
 
-from pysph_adaptive.app import AS_PRINTED
+from pysph_adaptive.benchmarking import machine
+from pysph_adaptive.options import AS_PRINTED
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RESULTS = os.path.join(ROOT, 'benchmarks', 'results')
@@ -121,12 +121,11 @@ def term_runs(script, base):
 
 
 def commit():
-    """``git rev-parse HEAD`` and whether the tree differs from it."""
-    def git(*args):
-        return subprocess.run(('git',) + args, cwd=ROOT, capture_output=True,
-                              text=True).stdout.strip()
-    return dict(commit=git('rev-parse', 'HEAD'),
-                dirty=bool(git('status', '--porcelain', '--untracked-files=no')))
+    """The commit measured on and whether the tree was dirty
+    (:func:`pysph_adaptive.benchmarking.provenance`)."""
+    from pysph_adaptive.benchmarking import provenance
+    prov = provenance()
+    return dict(commit=prov['commit'], dirty=prov['dirty'])
 
 
 def run_scene(script, args, out_dir, size, reuse):
@@ -487,9 +486,7 @@ def main(argv=None):
                         for k, v in runs.items()},
             end_times={k: (v.get('summary') or {}).get('t')
                        for k, v in runs.items()},
-            machine=dict(cpus=os.cpu_count(),
-                         python=platform.python_version()),
-            **commit())
+            machine=machine(), **commit())
         os.makedirs(RESULTS, exist_ok=True)
         fname = os.path.join(RESULTS, 'validation_%s_%s.json' % (scene,
                                                                  o.size))

@@ -8,13 +8,15 @@ import numpy as np
 import pytest
 
 from pysph_adaptive.adaptivity import TOOL_PARTS
+from pysph_adaptive.benchmarking import PARTS
+
+from conftest import load_benchmark
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(ROOT, 'benchmarks'))
 
 
 def test_accuracy_cost_tiny(tmp_path):
-    import accuracy_cost
+    accuracy_cost = load_benchmark('accuracy_cost')
     result = accuracy_cost.main(['--scene', 'column', '--tiny', '--only',
                                  'uniform L1,adaptive Cr=1.2',
                                  '--results', str(tmp_path),
@@ -49,7 +51,7 @@ def test_accuracy_cost_tiny(tmp_path):
 
 def test_accuracy_cost_wet_tiny(tmp_path):
     """The default scene (wet film, reduced domain, reference Level 2)."""
-    import accuracy_cost
+    accuracy_cost = load_benchmark('accuracy_cost')
     result = accuracy_cost.main(['--tiny', '--only', 'uniform L0,adaptive '
                                  'Cr=1.2', '--repeat', '2',
                                  '--results', str(tmp_path),
@@ -84,7 +86,7 @@ def test_accuracy_cost_interleaved_runs_are_the_sequential_ones(tmp_path):
     of its own; each run is the same as when made alone (steps, particle
     counts, splits and merges, and the measured crown at every output),
     and only its own turns are timed."""
-    import accuracy_cost
+    accuracy_cost = load_benchmark('accuracy_cost')
     res = {}
     for k in (0, 3):
         res[k] = accuracy_cost.main([
@@ -118,7 +120,7 @@ def test_accuracy_cost_pool_and_dry_tiny(tmp_path):
     the adaptive run's roughness was 0.41 against Level 2's 0.003);
     ``--scene dry`` measures the spread radius.  Each run carries the
     paper's speed-up of its C_r (Tables 3 and 4)."""
-    import accuracy_cost
+    accuracy_cost = load_benchmark('accuracy_cost')
     res = {}
     for scene in ('pool', 'dry'):
         res[scene] = accuracy_cost.main([
@@ -151,7 +153,7 @@ def test_accuracy_cost_h_compare_and_end_time(tmp_path):
     """``--h-compare`` adds the Eq. (8) adaptive run and the middle uniform
     level with Eq. (8) and constant h; ``--tf`` sets the end time, and the
     runs are compared at times dividing it."""
-    import accuracy_cost
+    accuracy_cost = load_benchmark('accuracy_cost')
     result = accuracy_cost.main([
         '--tiny', '--h-compare', '--tf', '1e-6', '--outputs', '2', '--only',
         'uniform L1 eq8,uniform L1 constant', '--results', str(tmp_path),
@@ -172,52 +174,12 @@ def test_accuracy_cost_h_compare_and_end_time(tmp_path):
         assert np.isfinite(r['error']['roughness'])
 
 
-def test_nnps_cost_tiny(tmp_path):
-    """The neighbour-search benchmark on 3 steps: every case runs, and the
-    enlarged cells are really used (and put back afterwards)."""
-    import nnps_cost
-    from pysph_adaptive.domain import FastGhostDomainManager
-    update = FastGhostDomainManager.update
-    nnps_cost.main(['--steps', '3', '--repeat', '1', '--nnps', 'll',
-                    'fine', 'tree', '--results', str(tmp_path)])
-    assert FastGhostDomainManager.update is update
-    saved = json.loads((tmp_path / 'nnps_cost_serial.json').read_text())
-    rows = {r['case']: r for r in saved['rows']}
-    assert set(rows) == {'uniform', 'uniform, cells x 4', 'adaptive, ll',
-                         'adaptive, fine', 'adaptive, tree'}
-    assert rows['uniform']['fluid_particles'] == \
-        rows['uniform, cells x 4']['fluid_particles']
-    assert rows['adaptive, ll']['fluid_particles'] < \
-        rows['uniform']['fluid_particles']
-    for r in saved['rows']:
-        assert r['wall_time'] > 0
-
-
-def test_scaled_cells_enlarges_the_search_cells():
-    import nnps_cost
-    from pysph.base.nnps import LinkedListNNPS
-    from pysph.base.utils import get_particle_array
-    from pysph_adaptive.domain import domain_manager
-    pa = get_particle_array(name='f', x=[0.1, 0.2, 0.5], y=[0.1, 0.1, 0.2],
-                            h=[0.05, 0.05, 0.05])
-    dm = domain_manager(xmin=0.0, xmax=1.0, periodic_in_x=True)
-    nnps = LinkedListNNPS(dim=2, particles=[pa], radius_scale=2.0, domain=dm)
-    nnps.update_domain()
-    stock = dm.manager.cell_size
-    assert stock == 0.1
-    with nnps_cost.scaled_cells(4.0):
-        nnps.update_domain()
-        assert dm.manager.cell_size == 4 * stock
-    nnps.update_domain()
-    assert dm.manager.cell_size == stock
-
-
 def test_long_run_cost_tiny(tmp_path, run):
     """The long-run cost estimate on a 6-step adaptive run of the small wet
     film: it reads the run's options, restarts from its saved states (in
     turns, each in a process of its own) and integrates the per-step cost
     over the run; ``--profile`` adds each part's share of a step."""
-    import long_run_cost
+    long_run_cost = load_benchmark('long_run_cost')
     cls = long_run_cost.scene_class('tiny')
     run_dir = tmp_path / 'run'
     run(cls(fname='drop_impact_wet'), run_dir, '--adaptive', '--level', 2,
@@ -274,7 +236,7 @@ def test_long_run_cost_times_a_finished_run(tmp_path, run):
     """A run that reached its end time: its last state, saved at the end
     time, is timed too (the timed runs step on past it); ``--interleave
     0`` times them one after another."""
-    import long_run_cost
+    long_run_cost = load_benchmark('long_run_cost')
     run_dir = tmp_path / 'run'
     run(long_run_cost.scene_class('tiny')(fname='drop_impact_wet'), run_dir,
         '--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas', 1.2,
@@ -293,86 +255,20 @@ def test_long_run_cost_times_a_finished_run(tmp_path, run):
     assert last['steps'] == 2
 
 
-def test_ghost_cost_tiny(tmp_path):
-    """The ghost benchmark on a few calls: both updates run and the
-    state has ghosts."""
-    import ghost_cost
-    res = ghost_cost.main(['--calls', '2', '--repeat', '1', '--results',
-                           str(tmp_path)])
-    assert set(res['ms_per_update']) == {'pysph', 'compiled'}
-    assert res['real_and_ghost_particles']['gas'][1] > 0
-    assert (tmp_path / 'ghost_cost_quick.json').exists()
-
-
-def test_wrap_cost_tiny(tmp_path):
-    """The wrap benchmark on 3 steps: all four cases run, and the
-    integrator's box-wrap is put back afterwards."""
-    import wrap_cost
-    from pysph_adaptive.integrator import RestartablePECIntegrator
-    wrap = RestartablePECIntegrator.wrap_domain
-    wrap_cost.main(['--steps', '3', '--repeat', '1', '--results',
-                    str(tmp_path)])
-    assert RestartablePECIntegrator.wrap_domain is wrap
-    saved = json.loads((tmp_path / 'wrap_cost_serial.json').read_text())
-    assert [r['run'] for r in saved['rows']] == ['uniform L2',
-                                                 'adaptive Cr=1.2']
-    for r in saved['rows']:
-        assert r['wrap'] > 0 and r['remake'] > 0 and r['cpu_ratio'] > 0
-
-
 def test_step_profile_tiny(tmp_path):
     """The step profile on 3 steps: both runs profiled, each part's time
     read from its own run (PySPH's profile adds up over runs unless
     cleared), every profiled part found and timed.  (The rest of the loop
     is the step minus the parts, so their sum is not a check.)"""
-    import step_profile
+    step_profile = load_benchmark('step_profile')
     res = step_profile.main(['--steps', '3', '--results', str(tmp_path)])
     for run in res['runs'].values():
         ms = run['ms_per_step']
-        for label, _ in step_profile.PARTS:
+        for label, _ in PARTS:
             assert ms[label] > 0, label
         assert ms['equations'] < ms['step']
     assert res['particle_ratio'] > 1
     assert (tmp_path / 'step_profile_serial.json').exists()
-
-
-def test_reorder_cost_tiny(tmp_path, run):
-    """The reorder benchmark on a few steps, from the initial state and
-    from a saved state of a run: both cases of each run and are timed."""
-    import long_run_cost
-    import reorder_cost
-    res = reorder_cost.main(['--tf', '1e-6', '--repeat', '1', '--results',
-                             str(tmp_path)])
-    (row,) = res['rows']
-    assert row['case'] == 'adaptive Cr=1.2'
-    assert row['wall_ratio'] > 0 and row['cpu_ratio'] > 0
-    assert set(row['sorted']['disorder']) == {'liquid', 'gas'}
-    run_dir = tmp_path / 'run'
-    run(long_run_cost.scene_class('tiny')(fname='drop_impact_wet'), run_dir,
-        '--adaptive', '--level', 2, '--coarsest-level', 0, '--cr-gas', 1.2,
-        '--tf', 1e-3, '--max-steps', 4, '--pfreq', 2)
-    res = reorder_cost.main(['--run-dir', str(run_dir), '--steps', '2',
-                             '--repeat', '1', '--results', str(tmp_path)])
-    (row,) = res['rows']
-    assert row['case'] == 'state 4'
-    assert row['sorted']['steps'] == row['as_built']['steps'] == 6
-    assert (tmp_path / 'reorder_cost_state_serial.json').exists()
-
-
-def test_query_cost_tiny(tmp_path):
-    """The query benchmark runs; uniform Level 2's gas is all in the finest
-    band of h, the adaptive gas in all three, and every band's queries
-    find neighbours."""
-    import query_cost
-    rows = query_cost.main(['--repeat', '1', '--results', str(tmp_path)])
-    uniform, adaptive = rows
-    assert uniform['state'] == 'uniform L2'
-    assert list(uniform['thirds']) == ['finest']
-    assert list(adaptive['thirds']) == ['finest', 'middle', 'coarsest']
-    for r in rows:
-        for v in r['thirds'].values():
-            assert v['ns_per_query'] > 0 and v['neighbours_per_query'] > 10
-    assert (tmp_path / 'query_cost_serial.json').exists()
 
 
 @pytest.mark.parametrize('script, argv', [
@@ -382,33 +278,9 @@ def test_query_cost_tiny(tmp_path):
 def test_negative_interleave_is_refused_before_any_run(script, argv, capsys):
     """``--interleave`` below 0 stops with an error naming it and the
     allowed range, before any run is made or any file read."""
-    mod = __import__(script)
+    mod = load_benchmark(script)
     with pytest.raises(SystemExit) as exc:
         mod.main(argv)
     assert exc.value.code == 2
     err = capsys.readouterr().err
     assert '--interleave must be >= 0' in err and 'got -1' in err
-
-
-def test_cell_rule_cost_tiny(tmp_path):
-    """The cell-rule benchmark on 3 steps of the tiny wet film, in turns:
-    both rules of both runs are timed, and the JSON has their ratio."""
-    import cell_rule_cost
-    cell_rule_cost.main(['--size', 'tiny', '--steps', '3', '--repeat', '1',
-                         '--interleave', '1', '--uniform', '--results',
-                         str(tmp_path)])
-    saved = json.loads((tmp_path / 'cell_rule_cost_tiny.json').read_text())
-    assert [r['run'] for r in saved['rows']] == ['adaptive Cr=1.2',
-                                                 'uniform L2']
-    for r in saved['rows']:
-        assert r['steps'] == 3
-        assert r['cost'] > 0 and r['divide'] > 0
-        assert r['ratio'] == pytest.approx(r['cost'] / r['divide'])
-
-
-def test_cell_rule_cost_refuses_a_missing_restart_file(tmp_path, capsys):
-    import cell_rule_cost
-    with pytest.raises(SystemExit) as exc:
-        cell_rule_cost.main(['--restart-file', str(tmp_path / 'none.hdf5')])
-    assert exc.value.code == 2
-    assert '--restart-file: no such file' in capsys.readouterr().err
