@@ -19,7 +19,9 @@ class BoxScene(TwoPhaseApplication):
     Options: ``--nx``, ``--ny``, ``--dx``, ``--liquid-fraction`` (0 = gas
     only, 1 = liquid only), ``--periodic`` (periodic in x and y, no walls)
     or a closed tank (walls on all sides), ``--gravity``, ``--shake``
-    (random velocity amplitude, m/s, to test momentum conservation).
+    (random velocity amplitude, m/s, to test momentum conservation),
+    ``--drop R --drop-speed U`` (the liquid a disk moving through the gas,
+    so that the gas refines ahead of it and coarsens behind).
     """
     defaults = dict(c_liquid=20.0, c_gas=20.0, p_ref=1.0e3, tf=1e-2)
 
@@ -38,6 +40,13 @@ class BoxScene(TwoPhaseApplication):
         group.add_argument('--column', type=float, default=1.0,
                            dest='column', help='Liquid only in x < column *'
                            ' width (a dam-break column), (0, 1].')
+        group.add_argument('--drop', type=float, default=0.0, dest='drop',
+                           help='Liquid a disk of this radius (in box '
+                           'heights) at the centre instead of a layer; '
+                           '0 = a layer.')
+        group.add_argument('--drop-speed', type=float, default=0.0,
+                           dest='drop_speed', help='Initial x-velocity of '
+                           'the liquid, m/s.')
         group.add_argument('--coarsen', type=float, default=2.0,
                            dest='coarsen', help='ds_max / ds_min of an '
                            'adaptive gas (>= 1).')
@@ -52,6 +61,9 @@ class BoxScene(TwoPhaseApplication):
                              % o.liquid_fraction)
         if not 0.0 < o.column <= 1.0:
             raise ValueError('column must be in (0, 1], got %r' % o.column)
+        if not 0.0 <= o.drop < 0.5:
+            raise ValueError('drop (radius in box heights) must be in '
+                             '[0, 0.5), got %r' % o.drop)
         if not o.coarsen >= 1.0:
             raise ValueError('coarsen (ds_max / ds_min) must be >= 1, got %r'
                              % o.coarsen)
@@ -89,6 +101,10 @@ class BoxScene(TwoPhaseApplication):
         ys = (np.arange(o.ny) + 0.5) * dx
         x, y = [a.ravel() for a in np.meshgrid(xs, ys)]
         def liquid_region(q):
+            if o.drop > 0:
+                r = o.drop * self.height
+                return ((q[:, 0] - 0.5 * self.width)**2 +
+                        (q[:, 1] - 0.5 * self.height)**2 < r * r)
             return ((q[:, 1] < o.liquid_fraction * self.height) &
                     (q[:, 0] < o.column * self.width))
         is_liq = liquid_region(np.column_stack([x, y]))
@@ -115,8 +131,10 @@ class BoxScene(TwoPhaseApplication):
             pa = make_fluid(name, xp, yp, dsp,
                             self.phase_props[name], uid_start=uid)
             uid += mask.sum()
+            if name == 'liquid' and o.drop_speed:
+                pa.u[:] = o.drop_speed
             if o.shake > 0:
-                pa.u[:] = o.shake * rng.uniform(-1, 1, mask.sum())
+                pa.u[:] += o.shake * rng.uniform(-1, 1, mask.sum())
                 pa.v[:] = o.shake * rng.uniform(-1, 1, mask.sum())
             if o.gravity and name == 'liquid':
                 # hydrostatic initial density, Eq. (16) inverted
@@ -150,3 +168,125 @@ class BoxScene(TwoPhaseApplication):
                                   ymax=self.height, periodic_in_x=True,
                                   periodic_in_y=True)
         return None
+
+
+class ConservationProbe(object):
+    """Watches a run's split/merge events through the real
+    :class:`~pysph_adaptive.adaptivity.AdaptiveResolution` tool.
+
+    :meth:`attach` (before the run) wraps the tool's ``adapt`` so that the
+    mass and linear momentum of every adaptive phase are summed over its
+    real particles just before and just after each split/merge pass, and
+    wraps :func:`pysph_adaptive.adaptivity.merge` so that each merged
+    pair's centre of mass and momentum are computed independently (the
+    second particle taken to the first's periodic image) and compared
+    with the merged particle.  Afterwards:
+
+    * ``mass_error``, ``momentum_error``: the largest change of a phase's
+      mass (relative) and momentum (relative to its sum m|u|) over one
+      pass;
+    * ``com_error``: the largest distance of a merged particle from its
+      pair's centre of mass, in units of the pair's spacing;
+    * ``pair_momentum_error``: the largest change of a merged pair's
+      momentum, relative to its m|u|;
+    * ``splits``, ``merges``, ``passes``.
+    """
+
+    def __init__(self):
+        self.mass_error = self.momentum_error = 0.0
+        self.com_error = self.pair_momentum_error = 0.0
+        self.splits = self.merges = self.passes = 0
+        self._undo = []
+
+    @staticmethod
+    def _totals(pa, dim):
+        n = pa.get_number_of_particles(real=True)
+        m = pa.get('m')[:n]
+        vel = np.column_stack([pa.get(c)[:n] for c in ('u', 'v', 'w')[:dim]])
+        return (m.sum(), (m[:, None] * vel).sum(axis=0),
+                (m * np.linalg.norm(vel, axis=1)).sum())
+
+    def _wrap_adapt(self, tool):
+        orig = tool.adapt
+
+        def adapt(with_merges=True):
+            arrays = {ph: tool.arrays[ph] for ph in tool.specs}
+            before = {ph: self._totals(pa, tool.dim)
+                      for ph, pa in arrays.items()}
+            splits, merges = tool.n_split, tool.n_merge
+            events = orig(with_merges)
+            self.passes += 1
+            self.splits += tool.n_split - splits
+            self.merges += tool.n_merge - merges
+            for ph, pa in arrays.items():
+                m0, p0, s0 = before[ph]
+                m1, p1, _ = self._totals(pa, tool.dim)
+                self.mass_error = max(self.mass_error, abs(m1 - m0) / m0)
+                if s0 > 0:
+                    self.momentum_error = max(
+                        self.momentum_error,
+                        float(np.abs(p1 - p0).max()) / s0)
+            return events
+        tool.adapt = adapt
+
+    def _wrap_merge(self):
+        from . import adaptivity
+        orig = adaptivity.merge
+        probe = self
+
+        def merge(props, keep, drop, dim, box=None):
+            keep = np.asarray(keep, dtype=int)
+            drop = np.asarray(drop, dtype=int)
+            axes = ('x', 'y', 'z')[:dim]
+            vels = ('u', 'v', 'w')[:dim]
+            m1, m2 = props['m'][keep].copy(), props['m'][drop].copy()
+            x1 = np.column_stack([props[c][keep] for c in axes])
+            x2 = np.column_stack([props[c][drop] for c in axes])
+            if box is not None:           # the second at the first's image
+                x2 = x1 + box.minimum_image(x2 - x1)
+            com = (m1[:, None] * x1 + m2[:, None] * x2) / (m1 + m2)[:, None]
+            mom = (m1[:, None] * np.column_stack([props[c][keep] for c in vels])
+                   + m2[:, None] * np.column_stack([props[c][drop]
+                                                    for c in vels]))
+            scale = (m1 * np.linalg.norm(np.column_stack(
+                [props[c][keep] for c in vels]), axis=1) + m2 * np.linalg.norm(
+                np.column_stack([props[c][drop] for c in vels]), axis=1))
+            spacing = ((m1 + m2) / (props['rho'][keep] + props['rho'][drop])
+                       * 2) ** (1.0 / dim)
+            orig(props, keep, drop, dim, box)
+            if len(keep):
+                xm = np.column_stack([props[c][keep] for c in axes])
+                d = xm - com
+                if box is not None:
+                    d = box.minimum_image(d)
+                probe.com_error = max(probe.com_error, float(
+                    (np.linalg.norm(d, axis=1) / spacing).max()))
+                pm = props['m'][keep][:, None] * np.column_stack(
+                    [props[c][keep] for c in vels])
+                ok = scale > 0
+                if ok.any():
+                    probe.pair_momentum_error = max(
+                        probe.pair_momentum_error, float(
+                            (np.abs(pm - mom).max(axis=1)[ok] /
+                             scale[ok]).max()))
+        adaptivity.merge = merge
+        self._undo.append(lambda: setattr(adaptivity, 'merge', orig))
+
+    def attach(self, app):
+        """Wrap ``app``'s adaptivity tool (made when the app runs) and the
+        merge function; :meth:`detach` puts the merge function back."""
+        self._wrap_merge()
+        orig = app.create_tools
+
+        def create_tools():
+            from .adaptivity import AdaptiveResolution
+            tools = orig()
+            self._wrap_adapt(next(t for t in tools
+                                  if isinstance(t, AdaptiveResolution)))
+            return tools
+        app.create_tools = create_tools
+        return self
+
+    def detach(self):
+        while self._undo:
+            self._undo.pop()()
