@@ -42,10 +42,83 @@ def test_restart_after_split_merge_reproduces_the_run(run, tmp_path,
         assert np.array_equal(pa.get('uid'), pb.get('uid'))
         ia, ib = np.argsort(pa.get('uid')), np.argsort(pb.get('uid'))
         assert np.array_equal(pa.get('uid')[ia], pb.get('uid')[ib])
-        for prop in ('x', 'y', 'u', 'v', 'rho', 'm', 'h'):
-            # Measured: bitwise equal (serial).
-            assert np.allclose(pa.get(prop)[ia], pb.get(prop)[ib], rtol=0,
-                               atol=1e-12 * np.abs(pa.get(prop)).max()), prop
+        for prop in pa.output_property_arrays:
+            assert np.array_equal(pa.get(prop)[ia], pb.get(prop)[ib]), prop
+
+
+def restarted(run, tmp_path, name, args, restart_index=1):
+    """A scene run in full and again from its output ``restart_index``;
+    returns the two last outputs and the restarted app."""
+    from pysph_adaptive.scenes import scene_class
+    full = run(scene_class(name)(fname='full'), tmp_path / 'full', *args)
+    files = get_files(str(tmp_path / 'full'), 'full')
+    rest = run(scene_class(name)(fname='rest'), tmp_path / 'rest', *args,
+               '--restart-file', files[restart_index])
+    a = load(files[-1])
+    b = load(get_files(str(tmp_path / 'rest'), 'rest')[-1])
+    assert a['solver_data']['count'] == b['solver_data']['count'] == \
+        full.solver.count
+    assert a['solver_data']['t'] == b['solver_data']['t']
+    return a, b, rest
+
+
+def differences(a, b):
+    """The largest difference of every output property of every array,
+    relative to its scale, and the properties that differ at all."""
+    worst, differ = 0.0, []
+    assert set(a['arrays']) == set(b['arrays'])
+    for name, pa in a['arrays'].items():
+        pb = b['arrays'][name]
+        for prop in pa.output_property_arrays:
+            x, y = pa.get(prop), pb.get(prop)
+            assert x.shape == y.shape, (name, prop)
+            if not np.array_equal(x, y):
+                differ.append((name, prop))
+                scale = np.abs(x).max() or 1.0
+                worst = max(worst, float(np.abs(x - y).max() / scale))
+    return worst, differ
+
+
+# Walls, a rigid body, a moving gate, periodic and mirror boundaries;
+# bands every 5 steps and merges at every pass, so that the counts change
+# before the restart at step 20.
+RESTART_CASES = {
+    'cylinder_water_entry': ['--dx', 0.008, '--dx-max', 0.032],
+    'dam_break_gate': ['--dx', 0.006, '--dx-max', 0.024],
+    'drop_impact_wet': [],
+}
+COMMON = ['--max-steps', 60, '--pfreq', 20, '--band-every', 5,
+          '--gamma-m', 0.7, '--merge-every', 1]
+
+
+@pytest.mark.parametrize('name', list(RESTART_CASES))
+def test_every_kind_of_scene_restarts_bitwise(run, tmp_path, name):
+    """Serial: every output property of every array, solids included,
+    equals the uninterrupted run's, bitwise."""
+    a, b, rest = restarted(run, tmp_path, name,
+                           COMMON + RESTART_CASES[name])
+    worst, differ = differences(a, b)
+    assert not differ, differ
+    if name == 'cylinder_water_entry':      # the free body continues
+        cyl = b['arrays']['cylinder']
+        assert np.ptp(cyl.get('v')) == 0 and cyl.get('v')[0] < 0
+    if name == 'dam_break_gate':            # the gate continues at its speed
+        gate = b['arrays']['gate']
+        lift = gate.get('y') - rest.gate_y0
+        t = b['solver_data']['t']
+        assert abs(lift.mean() - 1.0 * t) < 1e-9 * t
+
+
+def test_openmp_restart_continues_the_run(run, tmp_path):
+    """With --openmp (two threads) the restarted cylinder run equals the
+    uninterrupted one to 1e-12 of each property's scale.  Measured:
+    bitwise, as each particle's sums are made by one thread in neighbour
+    order."""
+    a, b, _ = restarted(run, tmp_path, 'cylinder_water_entry',
+                        COMMON + RESTART_CASES['cylinder_water_entry'] +
+                        ['--openmp'])
+    worst, _ = differences(a, b)
+    assert worst <= 1e-12, worst
 
 
 @pytest.mark.parametrize('content,msg', [
