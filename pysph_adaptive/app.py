@@ -290,15 +290,29 @@ class TwoPhaseApplication(Application):
         self.post_process(self.info_filename)
 
     def solve(self):
-        """PySPH's solve; an error raised inside a time step becomes a
-        clean monitor stop (last good state, report, exit status 3)."""
+        """PySPH's solve; an output file that cannot be written (a full
+        disk) stops the run with exit status 4 and keeps every complete
+        output (:func:`pysph_adaptive.results.guard_output`); an error
+        raised inside a time step becomes a clean monitor stop (last good
+        state, report, exit status 3)."""
+        from .results import OutputWriteError, guard_output
+        guard_output(self.solver)
         try:
             super(TwoPhaseApplication, self).solve()
+        except (OutputWriteError, OSError) as exc:
+            self._fail_output(exc)
         except Exception as exc:
             mon = self.stability_monitor()
             if mon is None:
                 raise
             mon.stop_on_error(self.solver, exc)
+
+    def _fail_output(self, exc):
+        """One line naming the failed write and the last complete output,
+        then exit status 4 (the partial file is removed)."""
+        from .results import OUTPUT_EXIT_STATUS
+        sys.stderr.write('error: %s\n' % exc)
+        raise SystemExit(OUTPUT_EXIT_STATUS)
 
     def run(self, argv=None):
         t0 = time.perf_counter()

@@ -12,6 +12,52 @@ from .plots import (plot_phases, plot_relative_number, plot_series,
                     plot_snapshots, plot_spacing)
 
 
+#: Exit status of a run whose output could not be written.
+OUTPUT_EXIT_STATUS = 4
+
+
+class OutputWriteError(RuntimeError):
+    """An output file could not be written (e.g. the disk is full)."""
+
+
+def _readable(fname):
+    try:
+        load(fname)
+        return True
+    except Exception:
+        return False
+
+
+def guard_output(solver):
+    """Make a failed output write (``OSError``, e.g. ENOSPC) an
+    :class:`OutputWriteError` naming the step and the last complete
+    output, after removing the partial file it may have left, so that
+    every output file left is readable and the last one restarts the
+    run."""
+    import glob
+    from pysph.solver.utils import get_files
+    write = solver.dump_output
+
+    def dump_output():
+        try:
+            write()
+        except OSError as exc:
+            stem = os.path.join(solver.output_directory,
+                                '%s_%05d' % (solver.fname, solver.count))
+            for f in glob.glob(stem + '.*'):
+                if not _readable(f):
+                    os.remove(f)
+            done = [f for f in get_files(solver.output_directory,
+                                         solver.fname)
+                    if '_last_good_' not in f]
+            last = done[-1] if done else 'none'
+            raise OutputWriteError(
+                'output: writing step %d (t = %g s) failed: %s; the last '
+                'complete output is %s (resume with --restart-file)'
+                % (solver.count, solver.t, exc, last))
+    solver.dump_output = dump_output
+
+
 def measured_series(app, files):
     """``(times, {name: [value per output]})`` of ``app.measure`` over the
     output ``files``."""
