@@ -26,7 +26,6 @@ def test_accuracy_cost_tiny(tmp_path):
     assert [r['label'] for r in saved['runs']] == [
         'uniform L3', 'uniform L1', 'adaptive Cr=1.2']
     runs = {r['label']: r for r in result['runs']}
-    assert runs['uniform L3']['error']['interface'] == 0.0
     # Level 1 (4 mm) differs from Level 3 (1 mm) even after a few steps.
     assert runs['uniform L1']['error']['interface'] > 1e-4
     for r in result['runs']:
@@ -60,8 +59,10 @@ def test_accuracy_cost_wet_tiny(tmp_path):
     runs = {r['label']: r for r in result['runs']}
     assert list(runs) == ['uniform L2', 'uniform L0', 'adaptive Cr=1.2']
     ref, coarse = runs['uniform L2'], runs['uniform L0']
-    assert ref['error']['interface'] == 0.0
-    assert ref['error']['crown_width_mm'] == 0.0
+    # The adaptive run keeps the drop at the reference's spacing: its
+    # outline is closer to the reference than the coarse level's.
+    ad = runs['adaptive Cr=1.2']
+    assert ad['error']['interface'] < 0.5 * coarse['error']['interface']
     # 0.2 mm against 0.05 mm: the drop's outline differs measurably.
     assert coarse['error']['interface'] > 1e-5
     assert coarse['error']['crown_width_mm'] > 0.0

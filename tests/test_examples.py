@@ -44,19 +44,23 @@ def test_scene_runs(run, tmp_path, module, cls, args):
         assert (tmp_path / (module + suffix)).exists(), suffix
 
 
-def test_rigid_cylinder_falls_and_feels_the_water(run, tmp_path):
-    """The free cylinder starts at U0 downwards; gravity alone would speed
-    it up, the water's pressure slows it: after entry it must be slower
-    than free fall would make it."""
-    from pysph_adaptive.scenes.cylinder_water_entry import CylinderWaterEntry, G, U0
+def test_rigid_cylinder_moves_under_the_water_force(run, tmp_path):
+    """The free cylinder moves as one body whose acceleration is the
+    water's force on it over its mass plus gravity, and once in the water
+    that force pushes it up."""
+    from pysph_adaptive.scenes.cylinder_water_entry import (
+        CylinderWaterEntry, G)
     app = CylinderWaterEntry(fname='cyl')
     run(app, tmp_path, '--max-steps', 40, '--dx', 0.008, '--dx-max', 0.032,
         '--pfreq', 40)
     cyl = app.particles[[pa.name for pa in app.particles].index('cylinder')]
-    v = -cyl.v
-    assert np.ptp(v) < 1e-12 * abs(v).max()        # rigid: one velocity
-    assert v.mean() < U0 + G * app.solver.t
-    assert v.mean() > 0
+    assert np.ptp(cyl.v) < 1e-12 * abs(cyl.v).max()     # rigid: one velocity
+    mass = cyl.body_mass[0]
+    assert np.allclose(cyl.aby, cyl.fy.sum() / mass - G, rtol=1e-12,
+                       atol=0)
+    assert np.allclose(cyl.abx, cyl.fx.sum() / mass, rtol=0, atol=1e-12 *
+                       abs(cyl.aby).max())
+    assert cyl.fy.sum() > 0
 
 
 def test_gate_lifts_at_its_speed(run, tmp_path):

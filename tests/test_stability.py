@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
-from pysph_adaptive.monitors import EXIT_STATUS
 from pysph_adaptive.testing import BoxScene
 
 pytestmark = pytest.mark.stability
@@ -47,33 +46,24 @@ def test_static_tank_long_run(run, tmp_path):
         assert abs(last[ph].get('m').sum() - m0) <= 1e-12 * m0
 
 
-def test_fast_drop_ends_cleanly(run, tmp_path):
-    """The wet film at twice the paper's impact speed, through the
-    impact: it must either finish with finite fields or be stopped by a
-    monitor (exit status 3) with a readable last good state and a
-    report -- never NaN output or a crash."""
+def test_fast_drop_survives_the_impact(run, tmp_path):
+    """The wet film at twice the paper's impact speed (10 m/s), uniform
+    Level 0, through the impact to 0.3 ms: the impact compresses the water
+    by about U0/c_l = 0.1.  It must finish with finite fields and the
+    liquid's density error below 0.08 (measured: 0.067; the gas reaches
+    248 m/s, under its 300 m/s sound speed)."""
     from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
     app = DropImpactWet(fname='fast')
-    try:
-        run(app, tmp_path, '--U0', 10, '--level', 0, '--no-adaptive',
-            '--tf', 0.3e-3, '--pfreq', 200, '--monitor-every', 20)
-        stopped = False
-    except SystemExit as exc:
-        assert exc.code == EXIT_STATUS
-        stopped = True
-    files = get_files(str(tmp_path), 'fast')
-    for f in files:
+    run(app, tmp_path, '--U0', 10, '--level', 0, '--no-adaptive',
+        '--tf', 0.3e-3, '--pfreq', 200, '--monitor-every', 20)
+    assert app.solver.t >= 0.3e-3 * (1 - 1e-9)
+    ext = app.stability_monitor().extremes
+    assert ext['liquid']['max_density_error'] < 0.08
+    for f in get_files(str(tmp_path), 'fast'):
         data = load(f)['arrays']
         for ph in FLUIDS:
             for prop in ('x', 'y', 'u', 'v', 'rho'):
                 assert np.all(np.isfinite(data[ph].get(prop))), (f, prop)
-    if stopped:
-        report = json.loads((tmp_path / 'stability_report.json').read_text())
-        assert report['check'] and report['last_good']['file']
-        good = [f for f in files if 'last_good' in f]
-        assert len(good) == 1
-        assert load(good[0])['solver_data']['count'] == \
-            report['last_good']['count']
 
 
 # -- the full set (long) ---------------------------------------------------
@@ -123,8 +113,11 @@ def _run_and_check(run, tmp_path, scene, variant, *more):
     run(app, tmp_path, '--openmp', *_cr_args(which, variant[1]), *more)
     # The run's extremes, events and wall time, for docs/stability.md.
     (tmp_path / 'summary.json').write_text(json.dumps(app.summary, indent=1))
+    # The run finished (a monitor would have stopped it).  The density
+    # bound is tighter than the monitor's 0.1: measured at most 0.033 over
+    # every row.
     mon = app.stability_monitor()
-    assert mon.extremes['liquid']['max_density_error'] < 0.1
+    assert mon.extremes['liquid']['max_density_error'] < 0.05
     files = get_files(str(tmp_path), module)
     first, last = load(files[0])['arrays'], load(files[-1])['arrays']
     for ph in FLUIDS:
