@@ -85,31 +85,49 @@ def test_column_collapse_adaptive_conserves_and_uses_fewer_particles(
     assert res['RN_gas'].max() < 1.0 and res['RN_liquid'].min() == 1.0
 
 
-@pytest.mark.slow
-def test_adaptive_interface_matches_uniform_fine(run, tmp_path):
-    """Adaptive (gas 2 -> 4 mm, liquid 2 mm) against uniform 2 mm and
-    uniform 4 mm: the adaptive interface is closer to the fine one than the
-    coarse run is, with fewer particles than the fine run."""
-    masks = {}
-    counts = {}
+def interface_errors(run, tmp_path, tf):
+    """The column collapse to ``tf``: uniform 2 mm (the reference),
+    adaptive (gas 2 -> 4 mm, liquid 2 mm) and uniform 4 mm; returns the
+    mean interface distances of the adaptive and coarse runs to the
+    reference (m) and the particle counts."""
+    masks, counts = {}, {}
+    column = [a if a != 0.04 else tf for a in COLUMN]
     for label, extra in (('fine', FINE),
                          ('adaptive', FINE + ['--adaptive', '--cr-gas', 1.2,
                                               '--coarsen', 2,
                                               '--band-every', 20]),
                          ('coarse', ['--dx', 4e-3, '--nx', 20, '--ny', 12])):
         out = tmp_path / label
-        app = run(BoxScene(fname=label), out, *COLUMN, *extra)
+        run(BoxScene(fname=label), out, *column, *extra)
         arrays = load(get_files(str(out), label)[-1])['arrays']
         gx, gy = grid(0, 0.08, 0, 0.048, 0.5e-3)
         masks[label] = liquid_mask(arrays['liquid'], gx, gy)
         counts[label] = sum(arrays[ph].get_number_of_particles()
                             for ph in PHASES)
-    err_adaptive = mean_interface_distance(masks['adaptive'], masks['fine'],
-                                           0.5e-3)
-    err_coarse = mean_interface_distance(masks['coarse'], masks['fine'],
-                                         0.5e-3)
-    print('mean interface distance: adaptive %.3g m, coarse %.3g m; '
-          'particles %s' % (err_adaptive, err_coarse, counts))
+    err = {k: mean_interface_distance(masks[k], masks['fine'], 0.5e-3)
+           for k in ('adaptive', 'coarse')}
+    print('mean interface distance: %s; particles %s' % (err, counts))
+    return err, counts
+
+
+def test_adaptive_beats_the_coarser_level(run, tmp_path):
+    """To 0.02 s (about 10 s in all): the adaptive interface is closer to
+    the fine reference than the next-coarser uniform level's, with fewer
+    particles than the reference.  Measured: 0.030 mm against 0.477 mm
+    (16 times closer); asserted with a margin of about 3: below 0.1 mm
+    and at most a fifth of the coarse level's."""
+    err, counts = interface_errors(run, tmp_path, 0.02)
     assert counts['adaptive'] < counts['fine']
-    assert err_adaptive < 1e-3             # half the fine spacing
-    assert err_coarse > 1.5 * err_adaptive
+    assert err['adaptive'] < 1e-4
+    assert err['adaptive'] < 0.2 * err['coarse']
+
+
+@pytest.mark.slow
+def test_adaptive_interface_matches_uniform_fine(run, tmp_path):
+    """The same to 0.04 s.  Measured: 0.103 mm against 0.623 mm (6.1
+    times closer); asserted with a margin of about 1.5: below 0.15 mm and
+    at most a quarter of the coarse level's."""
+    err, counts = interface_errors(run, tmp_path, 0.04)
+    assert counts['adaptive'] < counts['fine']
+    assert err['adaptive'] < 1.5e-4
+    assert err['adaptive'] < 0.25 * err['coarse']
