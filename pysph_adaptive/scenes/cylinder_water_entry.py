@@ -84,12 +84,12 @@ class CylinderWaterEntry(TankScene):
 
     def consume_tank_options(self):
         o = self.options
-        if not o.body_density > 0:
-            raise ValueError('body-density must be > 0 kg/m^3, got %r'
-                             % o.body_density)
-        if not o.U0 >= 0:
-            raise ValueError('U0 (entry speed) must be >= 0 m/s, got %r'
-                             % o.U0)
+        if not (np.isfinite(o.body_density) and o.body_density > 0):
+            raise ValueError('body-density must be finite and > 0 kg/m^3, '
+                             'got %r' % o.body_density)
+        if not (np.isfinite(o.U0) and o.U0 >= 0):
+            raise ValueError('U0 (entry speed) must be finite and >= 0 m/s, '
+                             'got %r' % o.U0)
 
     def solids(self):
         return {'cylinder': 'prescribed' if self.options.prescribed_speed

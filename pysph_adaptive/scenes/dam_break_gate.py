@@ -70,8 +70,8 @@ class DamBreakGate(TankScene):
 
     def consume_tank_options(self):
         o = self.options
-        if not o.gate_speed > 0:
-            raise ValueError('gate-speed must be > 0 m/s, got %r'
+        if not (np.isfinite(o.gate_speed) and o.gate_speed > 0):
+            raise ValueError('gate-speed must be finite and > 0 m/s, got %r'
                              % o.gate_speed)
         # a whole number of layers, as close to GATE_THICKNESS as may be
         self.gate_layers = max(int(round(GATE_THICKNESS / o.dx)), 1)

@@ -146,9 +146,9 @@ class DropImpact(TwoPhaseApplication):
             raise ValueError('coarsest-level must be one of 0, 1, 2, 3 '
                              '(Table 1), got %r' % o.coarsest_level)
         self.dx_max = max(LEVEL_SPACING[o.coarsest_level], self.dx)
-        if not o.U0 >= 0:
-            raise ValueError('U0 (impact speed) must be >= 0 m/s, got %r'
-                             % o.U0)
+        if not (np.isfinite(o.U0) and o.U0 >= 0):
+            raise ValueError('U0 (impact speed) must be finite and >= 0 m/s,'
+                             ' got %r' % o.U0)
         if o.drops not in (1, 2, 3):
             raise ValueError('drops must be 1, 2 or 3, got %r' % o.drops)
 
