@@ -69,6 +69,15 @@ def dam_runs(size):
             ('as printed', ['--tf', tf, '--scheme-as-printed'])]
 
 
+#: ``--causes``: the dam break's front with one suspected cause of its
+#: lag removed at a time, to the end of the fit window: the gate lifted
+#: ten times faster (gone in 0.03 s: nearer Stoker's instant removal) and
+#: the liquid not shifted (gas-only shifting).
+DAM_CAUSE_RUNS = [('fast gate', ['--tf', '0.5', '--gate-speed', '10']),
+                  ('gas-only shifting', ['--tf', '0.5', '--shift-phases',
+                                         'gas'])]
+
+
 def cylinder_runs(size):
     times = ','.join('%.4g' % t for t in np.arange(0.0025, 0.2001, 0.0025))
     base = ['--tf', '0.2', '--output-at-times', times]
@@ -452,6 +461,10 @@ def main(argv=None):
     p.add_argument('--terms', action='store_true', help='Also one run per '
                    'term of --scheme-as-printed, that term alone switched to '
                    'the paper\'s form (labels "printed <term>").')
+    p.add_argument('--causes', action='store_true', help='The dam break '
+                   'only: runs with one suspected cause of the front\'s lag '
+                   'removed at a time (DAM_CAUSE_RUNS), written to '
+                   'validation_dam_<size>_causes.json.')
     p.add_argument('--reuse', action='store_true', help='Re-read a run\'s '
                    'results.json where it exists instead of running it.')
     p.add_argument('--report', action='store_true', help='Print the '
@@ -465,6 +478,10 @@ def main(argv=None):
         script, make_runs = SCENES[scene]
         runs = {}
         todo = list(make_runs(o.size))
+        if o.causes:
+            if scene != 'dam':
+                continue
+            todo = list(DAM_CAUSE_RUNS)
         if o.terms:
             todo += term_runs(script, dict(todo)['adaptive'])
         for label, args in todo:
@@ -488,11 +505,13 @@ def main(argv=None):
                        for k, v in runs.items()},
             machine=machine(), **commit())
         os.makedirs(RESULTS, exist_ok=True)
-        fname = os.path.join(RESULTS, 'validation_%s_%s.json' % (scene,
-                                                                 o.size))
+        tag = '_causes' if o.causes else ''
+        fname = os.path.join(RESULTS, 'validation_%s_%s%s.json' % (
+            scene, o.size, tag))
         with open(fname, 'w') as fp:
             json.dump(result, fp, indent=1)
-        png = os.path.join(DOCS, 'validation_%s_%s.png' % (scene, o.size))
+        png = os.path.join(DOCS, 'validation_%s_%s%s.png' % (scene, o.size,
+                                                             tag))
         plot(scene, result, png)
         print('validate: wrote', fname, png)
         for label, r in result['runs'].items():
