@@ -288,25 +288,70 @@ def test_merge_ignores_candidates_beyond_the_support():
     assert len(keep) == 0
 
 
-def test_hundreds_of_events_conserve_mass_and_momentum():
+@pytest.mark.parametrize('dim', [2, 3])
+def test_thousands_of_events_conserve_mass_momentum_and_centre(dim):
+    """Over more than 1000 random splits and merges (2D and 3D), mass,
+    momentum and the centre of mass stay at their initial values to
+    round-off (splits are symmetric about the parent, merges put the
+    particle at the pair's centre of mass)."""
     rng = np.random.default_rng(7)
-    p = particles(600, seed=7)
-    m0, mom0, _ = totals(p)
+    p = particles(600 if dim == 2 else 1000, dim=dim, seed=7)
+    m0, mom0, com0 = totals(p, dim)
     events = 0
     for it in range(60):
         n = len(p['m'])
         idx = np.flatnonzero(rng.random(n) < 0.05)
-        p = apply_split(p, idx)
+        p = apply_split(p, idx, dim=dim)
         events += len(idx)
-        pts = np.column_stack([p['x'], p['y']])
+        pts = np.column_stack([p[c] for c in ('x', 'y', 'z')[:dim]])
         keep, drop = merge_pairs(pts, p['h'], p['uid'],
-                                 rng.random(len(p['m'])) < 0.1, Box(2))
-        p = apply_merge(p, keep, drop)
+                                 rng.random(len(p['m'])) < 0.1, Box(dim))
+        p = apply_merge(p, keep, drop, dim=dim)
         events += len(keep)
-    m1, mom1, _ = totals(p)
+    m1, mom1, com1 = totals(p, dim)
     assert events > 1000
     assert abs(m1 - m0) <= RTOL * m0
     assert np.allclose(mom1, mom0, rtol=RTOL, atol=RTOL * np.abs(mom0).max())
+    assert np.allclose(com1, com0, rtol=0, atol=1e-12 * 0.1 * len(p['m']) **
+                       (1.0 / dim))
+
+
+def test_one_two_four_eight_gives_the_cube_in_3d():
+    """1 -> 2 along x, -> 4 along y, -> 8 along z (the 3D analogue of
+    Fig. 5): a box of eight children centred on the parent, with sides
+    lambda ds, lambda ds / 2^(1/3), lambda ds / 2^(2/3), each of mass
+    m / 8 and smoothing length h / 2."""
+    p = particles(1, dim=3, seed=5)
+    centre = np.array([p[c][0] for c in 'xyz'])
+    m, h = p['m'][0], p['h'][0]
+    ds = (m / p['rho'][0]) ** (1 / 3)
+    q = p
+    for _ in range(3):
+        q = apply_split(q, np.arange(len(q['m'])), dim=3)
+    assert len(q['m']) == 8
+    pts = np.column_stack([q[c] for c in 'xyz'])
+    assert np.allclose(pts.mean(axis=0), centre, rtol=0, atol=1e-15)
+    sides = [np.ptp(np.unique(np.round(pts[:, a], 12))) for a in range(3)]
+    assert np.allclose(sides, 0.6 * ds * 0.5 ** (np.arange(3) / 3))
+    assert np.allclose(q['m'], m / 8) and np.allclose(q['h'], h / 2)
+    assert np.all(q['split_axis'] == 0.0)
+
+
+def test_merge_in_3d_keeps_the_volume_and_h_cubed():
+    p = particles(2, dim=3, seed=2)
+    h1, h2 = p['h']
+    vol = np.sum(p['m'] / p['rho'])
+    q = apply_merge(p, [0], [1], dim=3)
+    assert q['h'][0] == pytest.approx((h1 ** 3 + h2 ** 3) ** (1 / 3), rel=1e-14)
+    assert q['m'][0] / q['rho'][0] == pytest.approx(vol, rel=1e-14)
+
+
+def test_reference_mass_and_periodic_distance_in_3d():
+    assert reference_mass(1000.0, 0.1, 3) == pytest.approx(1.0)
+    box = Box(3, lo=(0, 0, 0), hi=(1, 1, 1), periodic=(True, True, True))
+    d = interface_distance(np.array([[0.02, 0.5, 0.98]]),
+                           np.array([[0.97, 0.5, 0.03]]), box)
+    assert d[0] == pytest.approx(np.sqrt(0.05 ** 2 + 0.05 ** 2), rel=1e-12)
 
 
 def test_uniform_field_stays_uniform_after_split_then_merge():
