@@ -43,11 +43,13 @@ def test_zeroth_and_first_moments(dim):
     x0 = np.full(dim, 0.013)
     # When
     w0, m1, gm = kernel_sums(k, dim, dx, h, x0)
-    # Then: partition of unity, zero first moment, gradient moment -I
-    tol = 2e-3 if dim < 3 else 2e-2
+    # Then: partition of unity, zero first moment, gradient moment -I, to
+    # 1e-3 in every dimension (measured in 3D at this lattice: 1.2e-4,
+    # 2e-6 and 2.4e-5)
+    tol = 1e-3
     assert abs(w0 - 1.0) < tol
     assert np.all(np.abs(m1) < tol)
-    np.testing.assert_allclose(gm, -np.eye(dim), atol=5 * tol)
+    np.testing.assert_allclose(gm, -np.eye(dim), rtol=0, atol=tol)
 
 
 def test_value_at_origin_and_support_2d():
