@@ -41,6 +41,11 @@ NNPS_CELLS = ('fine', 'coarsest')
 NNPS_CELL_RULES = ('cost', 'divide')
 #: Run sizes of every scene (``--size``).
 SIZES = ('quick', 'medium', 'paper')
+#: N_r of Eq. (10) by dimension: the neighbours within the kernel width
+#: 3 Delta s, pi 3^2 = 28.3 -> 28 in 2D (the paper's value), 4/3 pi 3^3 =
+#: 113.1 -> 113 in 3D, 2 x 3 = 6 in 1D.
+N_REF = {1: 6.0, 2: 28.0, 3: 113.0}
+
 #: ``--scheme-as-printed``: each term that is not in the paper set to the
 #: paper's form.  Continuity across phases as Eq. (11) (``mass``), the
 #: momentum pressures of Eq. (12) as they are (``signed``), each phase's
@@ -216,8 +221,10 @@ OPTIONS = (
        lo_open=True, param='zeta'),
     _O('rep_eps', 0.8, 'repulsion cut-off epsilon of Eq. (15)', lo=0, hi=1,
        lo_open=True, hi_open=True, param='eps'),
-    _O('n_ref', 28.0, 'reference neighbour number N_r of Eqs. (8)-(10)',
-       lo=0, lo_open=True, param='n_ref'),
+    _O('n_ref', None, 'reference neighbour number N_r of Eqs. (8)-(10)',
+       lo=0, lo_open=True, param='n_ref', none_ok=True,
+       auto='Eq. (10) for a kernel width of 3 spacings: 28 in 2D, 113 in '
+       '3D, 6 in 1D'),
     _O('h_update', 'eq9', 'smoothing-length update', kind='choice',
        choices=H_UPDATES, note='eq9 (the paper), eq8 (Hernquist-Katz) or '
        'constant'),

@@ -16,7 +16,7 @@ from .kernels import YangKongKernel
 from .scene import PHASES, PhaseProperties, SceneEffects, _check
 from . import equations as eq
 
-from .options import (CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES,  # noqa
+from .options import (N_REF, CONTINUITY_ACROSS, CROSS_PHASE_PRESSURES,  # noqa
                       MOMENTUM_PRESSURES, NEIGHBOUR_COUNTS, WALL_PRESSURES,
                       OPTIONS, add_options, scheme_defaults,
                       scheme_param)
@@ -136,8 +136,11 @@ class YangKongScheme(Scheme):
     chi, zeta, eps : float
         Repulsion of Eq. (15): strength :math:`\chi`, exponent
         :math:`\zeta`, cut-off fraction :math:`\varepsilon`.
-    n_ref : float
-        Reference neighbour number :math:`N_r` of Eqs. (8)-(10) (28 in 2D).
+    n_ref : float or None
+        Reference neighbour number :math:`N_r` of Eqs. (8)-(10); ``None``
+        (default): Eq. (10) for the kernel width :math:`3\Delta s` in
+        ``dim`` dimensions (:data:`pysph_adaptive.options.N_REF`: 28 in
+        2D as the paper, 113 in 3D, 6 in 1D).
     cfl, cfl_force, cfl_visc : float
         Safety factors of the acoustic, force and viscous time-step limits.
     continuity_across : str
@@ -257,6 +260,10 @@ class YangKongScheme(Scheme):
         self.validate()
         self.fluids = list(self.effects.phases)
         self.solids = self.effects.solid_names
+
+    def reference_neighbours(self):
+        """N_r: ``n_ref``, or Eq. (10) in ``dim`` dimensions."""
+        return N_REF[self.dim] if self.n_ref is None else self.n_ref
 
     def c_eff(self, phase):
         r"""Signal speed of a phase for the time step:
@@ -441,8 +448,8 @@ class YangKongScheme(Scheme):
             terms = [eq.NeighbourCount(dest=f, sources=sources)]
         cls = (eq.SmoothingLengthYangKong if fx.h_update == 'eq9'
                else eq.SmoothingLengthHernquistKatz)
-        terms.append(cls(dest=f, sources=None, n_ref=self.n_ref,
-                         dim=self.dim))
+        terms.append(cls(dest=f, sources=None,
+                         n_ref=self.reference_neighbours(), dim=self.dim))
         return terms
 
     def _shifting(self, f):

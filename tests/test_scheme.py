@@ -254,3 +254,20 @@ def test_one_phase_wall_pressure_is_per_phase(wall_pressure):
                                   eq.LargerWallPressure)) for e in eqs)
     assert [e.slot for e in eqs
             if isinstance(e, eq.MomentumPressureSolid)] == [0]
+
+
+@pytest.mark.parametrize('dim, n_ref', [(1, 6.0), (2, 28.0), (3, 113.0)])
+def test_reference_neighbour_number_follows_eq10_in_each_dimension(dim,
+                                                                    n_ref):
+    """N_r of Eq. (10) for a kernel width of 3 spacings: pi 3^2 -> 28 in
+    2D (the paper), 4/3 pi 3^3 -> 113 in 3D, 6 in 1D; --n-ref overrides."""
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+    s = YangKongScheme(effects=SceneEffects(), phase_props=props, dim=dim)
+    eqs = [e for g in s.get_equations() for e in g.equations
+           if type(e).__name__ == 'SmoothingLengthYangKong']
+    assert eqs and all(e.n_ref == n_ref for e in eqs)
+    s = YangKongScheme(effects=SceneEffects(), phase_props=props, dim=dim,
+                       n_ref=30.0)
+    assert all(e.n_ref == 30.0 for g in s.get_equations()
+               for e in g.equations
+               if type(e).__name__ == 'SmoothingLengthYangKong')
