@@ -40,3 +40,16 @@ def test_scene_against_reference(tmp_path, scene):
     r = run_and_compare(tmp_path, scene, 'adaptive')
     for key, bound in BOUNDS[scene].items():
         assert r[key] is not None and r[key] <= bound, (key, r[key], bound)
+
+
+@pytest.mark.slow
+def test_dam_front_with_a_fast_gate_is_within_ten_percent(tmp_path):
+    """With the gate gone in 0.03 s (``validate.py --causes``, 'fast
+    gate'), Stoker's instant removal applies: measured 0.097; ~21 min."""
+    v = load_benchmark('validate')
+    args = dict(v.DAM_CAUSE_RUNS)['fast gate']
+    res = v.run_scene('dam_break_gate.py', args, str(tmp_path / 'dam'),
+                      'quick', reuse=False)
+    assert not res.get('failed'), res
+    r = v.compare('dam', {'fast gate': res})['runs']['fast gate']
+    assert r['speed_error'] <= 0.098, r['speed_error']
