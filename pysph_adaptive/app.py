@@ -55,6 +55,8 @@ class TwoPhaseApplication(Application):
     time_unit = (1e3, 'ms')
     #: Title of the scene's plots.
     title = ''
+    #: Space dimension (the scheme is made before options are read).
+    dim = 2
 
     # -- to be provided by scenes ---------------------------------------
     def scene_effects(self):
@@ -78,7 +80,7 @@ class TwoPhaseApplication(Application):
     def create_scheme(self):
         props = {'liquid': default_liquid(), 'gas': default_gas()}
         return YangKongScheme(effects=SceneEffects(), phase_props=props,
-                              dim=2)
+                              dim=self.dim)
 
     def add_user_options(self, group):
         add_options(group, 'run')

@@ -170,6 +170,88 @@ class BoxScene(TwoPhaseApplication):
         return None
 
 
+class DropBox3D(TwoPhaseApplication):
+    """A liquid sphere moving through gas in a periodic cube, in 3D, with
+    no gravity and no walls: the smallest 3D run in which the gas refines
+    ahead of the liquid and coarsens behind it.
+
+    Options: ``--n`` (lattice points per side at the finest spacing),
+    ``--dx``, ``--radius`` (in box sides), ``--speed`` (the sphere's
+    initial x-velocity, m/s), ``--coarsen`` (ds_max / ds_min of the
+    adaptive gas).
+    """
+    dim = 3
+    defaults = dict(c_liquid=40.0, c_gas=60.0, p_ref=200.0, tf=1e-2)
+
+    def add_scene_options(self, group):
+        group.add_argument('--n', type=int, default=10, dest='n')
+        group.add_argument('--dx', type=float, default=1e-3, dest='dx')
+        group.add_argument('--radius', type=float, default=0.25,
+                           dest='radius')
+        group.add_argument('--speed', type=float, default=0.0,
+                           dest='speed')
+        group.add_argument('--coarsen', type=float, default=2.0,
+                           dest='coarsen')
+
+    def consume_scene_options(self):
+        o = self.options
+        if not (o.dx > 0 and o.n >= 4 and 0 < o.radius < 0.5 and
+                o.coarsen >= 1):
+            raise ValueError('need dx > 0, n >= 4, radius in (0, 0.5) and '
+                             'coarsen >= 1; got dx %r, n %r, radius %r, '
+                             'coarsen %r' % (o.dx, o.n, o.radius, o.coarsen))
+        self.dx = o.dx
+        self.side = o.n * o.dx
+
+    def scene_effects(self):
+        o = self.options
+        return SceneEffects(
+            phases=('liquid', 'gas'), viscosity=o.viscosity,
+            repulsion=o.repulsion, shepard_every=o.shepard_every,
+            h_update=o.h_update, adaptive=self.adaptive_specs(
+                {'gas': (self.dx, o.coarsen * self.dx)}))
+
+    def initial_dt(self):
+        return 0.1 * 1.5 * self.dx / max(self.scheme.c_eff(p) for p in
+                                         self.effects.phases)
+
+    def _in_sphere(self, q):
+        r = self.options.radius * self.side
+        return np.sum((q - 0.5 * self.side) ** 2, axis=1) < r * r
+
+    def create_particles(self):
+        from .adaptivity import Box, adaptive_lattice
+        o, dx, L = self.options, self.dx, self.side
+        axes = [(np.arange(o.n) + 0.5) * dx] * 3
+        pts = np.column_stack([g.ravel() for g in
+                               np.meshgrid(*axes, indexing='ij')])
+        liq = pts[self._in_sphere(pts)]
+        self.n_reference = {'liquid': len(liq), 'gas': len(pts) - len(liq)}
+        spec = self.effects.adaptive.get('gas')
+        if spec is None:
+            gas, ds = pts[~self._in_sphere(pts)], dx
+        else:
+            gas, ds = adaptive_lattice(
+                (0, 0, 0), (L, L, L), lambda q: ~self._in_sphere(q), liq,
+                spec, Box(3, (0, 0, 0), (L, L, L), (True,) * 3), dim=3)
+        arrays, uid = [], 0
+        for name, p, s in (('liquid', liq, dx), ('gas', gas, ds)):
+            pa = make_fluid(name, p[:, 0], p[:, 1], s, self.phase_props[name],
+                            z=p[:, 2], dim=3, uid_start=uid)
+            uid += len(p)
+            if name == 'liquid':
+                pa.u[:] = o.speed
+            arrays.append(pa)
+        self.scheme.setup_properties(arrays)
+        return arrays
+
+    def create_domain(self):
+        L = self.side
+        return domain_manager(xmin=0.0, xmax=L, ymin=0.0, ymax=L, zmin=0.0,
+                              zmax=L, periodic_in_x=True, periodic_in_y=True,
+                              periodic_in_z=True)
+
+
 class ConservationProbe(object):
     """Watches a run's split/merge events through the real
     :class:`~pysph_adaptive.adaptivity.AdaptiveResolution` tool.
