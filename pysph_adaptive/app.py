@@ -302,19 +302,14 @@ class TwoPhaseApplication(Application):
         try:
             super(TwoPhaseApplication, self).solve()
         except (OutputWriteError, OSError) as exc:
-            self._fail_output(exc)
+            from .results import OUTPUT_EXIT_STATUS    # a full disk, say
+            sys.stderr.write('error: %s\n' % exc)
+            raise SystemExit(OUTPUT_EXIT_STATUS)
         except Exception as exc:
             mon = self.stability_monitor()
             if mon is None:
                 raise
             mon.stop_on_error(self.solver, exc)
-
-    def _fail_output(self, exc):
-        """One line naming the failed write and the last complete output,
-        then exit status 4 (the partial file is removed)."""
-        from .results import OUTPUT_EXIT_STATUS
-        sys.stderr.write('error: %s\n' % exc)
-        raise SystemExit(OUTPUT_EXIT_STATUS)
 
     def run(self, argv=None):
         t0 = time.perf_counter()
