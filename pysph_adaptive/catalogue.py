@@ -9,7 +9,7 @@ minute).
 #: (file, paper section, what it is, quick default, quick run time)
 SCENES = [
     ('examples/drop_impact_wet.py', '4.1', 'drop impact on a wet surface',
-     'adaptive gas L1 -> L0, t = 0.5 ms', '4.3 min'),
+     'adaptive gas L1 -> L0, t = 0.5 ms', '1.0 min'),
     ('examples/drop_impact_dry.py', '4.2', 'drop impact on a dry surface '
      '(--drops 3: Fig. 13)', 'adaptive gas L1 -> L0, t = 0.5 ms',
      '1 min'),
