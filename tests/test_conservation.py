@@ -75,7 +75,8 @@ def test_moving_drop_conserves_momentum_over_hundreds_of_events(
     app = BoxScene(fname='drop')
     probe = probed_run(run, app, tmp_path, *DROP_BOX,
                        *(['--openmp'] if openmp else []))
-    # Measured: about 270 splits and 300 merges over the 3000 steps.
+    # Measured: 181 splits and 218 merges in the 2,675 steps to the end
+    # time (0.01 s).
     assert_exact(probe, min_splits=100, min_merges=100)
     assert probe.splits + probe.merges >= 300
     files = get_files(str(tmp_path), 'drop')
