@@ -71,11 +71,17 @@ def dam_runs(size):
 
 #: ``--causes``: the dam break's front with one suspected cause of its
 #: lag removed at a time, to the end of the fit window: the gate lifted
-#: ten times faster (gone in 0.03 s: nearer Stoker's instant removal) and
-#: the liquid not shifted (gas-only shifting).
-DAM_CAUSE_RUNS = [('fast gate', ['--tf', '0.5', '--gate-speed', '10']),
+#: ten times faster (gone in 0.03 s: nearer Stoker's instant removal),
+#: the liquid not shifted (gas-only shifting), and with the fast gate the
+#: gas's artificial viscosity a tenth, or a constant h.
+FAST_GATE = ['--tf', '0.5', '--gate-speed', '10']
+DAM_CAUSE_RUNS = [('fast gate', FAST_GATE),
                   ('gas-only shifting', ['--tf', '0.5', '--shift-phases',
-                                         'gas'])]
+                                         'gas']),
+                  ('fast gate, gas AV / 10', FAST_GATE + [
+                      '--alpha-gas', '0.1', '--beta-gas', '0.2']),
+                  ('fast gate, constant h', FAST_GATE + [
+                      '--h-update', 'constant'])]
 
 
 def cylinder_runs(size):

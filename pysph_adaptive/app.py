@@ -64,11 +64,12 @@ class TwoPhaseApplication(Application):
         raise NotImplementedError
 
     def scene_phase_props(self):
-        """Per-phase properties; defaults are water and air with the sound
-        speeds of the options."""
+        """Per-phase properties: water and air with the sound speeds and
+        the gas's artificial viscosity of the options."""
         o = self.options
-        return {'liquid': default_liquid(c=o.c_liquid),
-                'gas': default_gas(c=o.c_gas)}
+        gas = default_gas(c=o.c_gas)
+        gas.alpha_av, gas.beta_av = o.alpha_gas, o.beta_gas
+        return {'liquid': default_liquid(c=o.c_liquid), 'gas': gas}
 
     def add_scene_options(self, group):
         """Scene-specific options."""

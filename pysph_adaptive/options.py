@@ -213,6 +213,10 @@ OPTIONS = (
        lo=0, lo_open=True),
     _O('c_gas', 100.0, 'gas sound speed c of Eq. (16), m/s',
        lo=0, lo_open=True),
+    _O('alpha_gas', 1.0, 'artificial-viscosity coefficient alpha of the gas, '
+       'Eq. (13)', lo=0, note="the paper's 1"),
+    _O('beta_gas', 2.0, 'artificial-viscosity coefficient beta of the gas, '
+       'Eq. (13)', lo=0, note="the paper's 2"),
     _O('p_ref', 1.0e4, 'reference pressure p_r of Eqs. (15)-(16), Pa',
        lo=0, param='p_ref'),
     _O('chi', 0.05, 'repulsion strength chi of Eq. (15)', lo=0,
