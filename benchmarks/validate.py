@@ -78,9 +78,9 @@ FAST_GATE = ['--tf', '0.5', '--gate-speed', '10']
 DAM_CAUSE_RUNS = [('fast gate', FAST_GATE),
                   ('gas-only shifting', ['--tf', '0.5', '--shift-phases',
                                          'gas']),
-                  ('fast gate, gas AV / 10', FAST_GATE + [
+                  ('fast gate with gas AV over 10', FAST_GATE + [
                       '--alpha-gas', '0.1', '--beta-gas', '0.2']),
-                  ('fast gate, constant h', FAST_GATE + [
+                  ('fast gate with constant h', FAST_GATE + [
                       '--h-update', 'constant'])]
 
 
@@ -471,6 +471,9 @@ def main(argv=None):
                    'only: runs with one suspected cause of the front\'s lag '
                    'removed at a time (DAM_CAUSE_RUNS), written to '
                    'validation_dam_<size>_causes.json.')
+    p.add_argument('--tag', default='', help='Suffix of the results file '
+                   'and plot (validation_<scene>_<size>[_causes]_<tag>); '
+                   'labels in --runs must not hold commas.')
     p.add_argument('--reuse', action='store_true', help='Re-read a run\'s '
                    'results.json where it exists instead of running it.')
     p.add_argument('--report', action='store_true', help='Print the '
@@ -511,7 +514,8 @@ def main(argv=None):
                        for k, v in runs.items()},
             machine=machine(), **commit())
         os.makedirs(RESULTS, exist_ok=True)
-        tag = '_causes' if o.causes else ''
+        tag = ('_causes' if o.causes else '') + (
+            '_' + o.tag if o.tag else '')
         fname = os.path.join(RESULTS, 'validation_%s_%s%s.json' % (
             scene, o.size, tag))
         with open(fname, 'w') as fp:
