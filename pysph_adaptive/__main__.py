@@ -12,6 +12,12 @@ import argparse
 import sys
 
 
+def _refuse(exc):
+    """One line naming what was wrong; exit status 2."""
+    sys.stderr.write('error: %s\n' % exc)
+    return 2
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog='pysph-adaptive', description='Adaptive-resolution two-phase '
@@ -35,8 +41,7 @@ def main(argv=None):
         try:
             cls = scene_class(args.scene)
         except ValueError as exc:
-            sys.stderr.write('error: %s\n' % exc)
-            return 2
+            return _refuse(exc)
         cls(fname=args.scene).run_scene(args.args)
         return 0
     if args.command == 'options':
@@ -48,8 +53,7 @@ def main(argv=None):
         try:
             pvds = write_vtk(args.output_dir)
         except ValueError as exc:
-            sys.stderr.write('error: %s\n' % exc)
-            return 2
+            return _refuse(exc)
         for pvd in pvds:
             print('pysph_adaptive: wrote', pvd)
         return 0

@@ -123,8 +123,6 @@ class TwoPhaseApplication(Application):
             self.phase_props = {ph: pp for ph, pp in
                                 self.scene_phase_props().items()
                                 if ph in self.effects.phases}
-            monitors.check_settings(o.max_speed, self.max_density_error(),
-                                    o.monitor_every, o.mixing_open_angle)
             self.scheme.configure(effects=self.effects,
                                   phase_props=self.phase_props,
                                   shift_phases=self._shift_phases())

@@ -28,16 +28,13 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def provenance(argv=None):
-    """The commit measured on (``git rev-parse HEAD`` of the working
-    directory's repository, or of the package's), whether the tree
-    differed from it, and the command line."""
+    """The commit measured on (``git rev-parse HEAD`` of the package's
+    own repository, ``'unknown'`` for an installed copy outside one),
+    whether the tree differed from it, and the command line."""
     def git(*args):
-        for cwd in (os.getcwd(), ROOT):
-            out = subprocess.run(('git',) + args, cwd=cwd,
-                                 capture_output=True, text=True)
-            if out.returncode == 0:
-                return out.stdout.strip()
-        return ''
+        out = subprocess.run(('git',) + args, cwd=ROOT, capture_output=True,
+                             text=True)
+        return out.stdout.strip() if out.returncode == 0 else ''
     argv = sys.argv if argv is None else argv
     return dict(commit=git('rev-parse', 'HEAD') or 'unknown',
                 dirty=bool(git('status', '--porcelain',

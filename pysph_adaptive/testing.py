@@ -252,6 +252,25 @@ class DropBox3D(TwoPhaseApplication):
                               periodic_in_z=True)
 
 
+def momentum_drift(files):
+    """The largest change of the total linear momentum of every array
+    over PySPH output ``files`` against the first, relative to the first's
+    sum of m|u|."""
+    from pysph.solver.utils import load
+    ref = scale = None
+    worst = 0.0
+    for f in files:
+        arrays = load(f)['arrays'].values()
+        mom = sum(np.array([(pa.m * pa.get(c)).sum() for c in 'uvw'])
+                  for pa in arrays)
+        if ref is None:
+            ref = mom
+            scale = sum((pa.m * np.sqrt(pa.u**2 + pa.v**2 + pa.w**2)).sum()
+                        for pa in arrays)
+        worst = max(worst, float(np.abs(mom - ref).max() / scale))
+    return worst
+
+
 class ConservationProbe(object):
     """Watches a run's split/merge events through the real
     :class:`~pysph_adaptive.adaptivity.AdaptiveResolution` tool.
@@ -287,6 +306,12 @@ class ConservationProbe(object):
         vel = np.column_stack([pa.get(c)[:n] for c in ('u', 'v', 'w')[:dim]])
         return (m.sum(), (m[:, None] * vel).sum(axis=0),
                 (m * np.linalg.norm(vel, axis=1)).sum())
+
+    @property
+    def largest_error(self):
+        """The largest of the four errors above."""
+        return max(self.mass_error, self.momentum_error, self.com_error,
+                   self.pair_momentum_error)
 
     def _wrap_adapt(self, tool):
         orig = tool.adapt

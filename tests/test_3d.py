@@ -5,7 +5,8 @@ real tool; the total momentum of both phases is conserved too."""
 import numpy as np
 from pysph.solver.utils import get_files, load
 
-from pysph_adaptive.testing import ConservationProbe, DropBox3D
+from pysph_adaptive.testing import (ConservationProbe, DropBox3D,
+                                    momentum_drift)
 
 ARGS = ['--n', 10, '--dx', 1e-3, '--radius', 0.25, '--speed', 5,
         '--adaptive', '--cr-gas', 1.2, '--gamma-m', 0.7, '--coarsen', 2,
@@ -24,8 +25,7 @@ def test_3d_drop_box_splits_merges_and_conserves(run, tmp_path):
     assert app.scheme.reference_neighbours() == 113.0
     assert probe.splits > 0 and probe.merges > 0, (probe.splits,
                                                    probe.merges)
-    assert probe.mass_error <= 1e-12 and probe.momentum_error <= 1e-12
-    assert probe.com_error <= 1e-12 and probe.pair_momentum_error <= 1e-12
+    assert probe.largest_error <= 1e-12
     files = get_files(str(tmp_path), 'drop3d')
     first, last = (load(f)['arrays'] for f in (files[0], files[-1]))
     for ph in ('liquid', 'gas'):
@@ -33,10 +33,6 @@ def test_3d_drop_box_splits_merges_and_conserves(run, tmp_path):
         assert abs(last[ph].get('m').sum() - m0) <= 1e-12 * m0
         for prop in ('x', 'y', 'z', 'u', 'v', 'w', 'rho', 'h'):
             assert np.all(np.isfinite(last[ph].get(prop))), (ph, prop)
-    mom = [sum((a[ph].get('m') * a[ph].get(c)).sum() for ph in a)
-           for a in (first, last) for c in ('u', 'v', 'w')]
-    scale = sum((first[ph].get('m') * np.abs(first[ph].get('u'))).sum()
-                for ph in first)
-    assert np.allclose(mom[:3], mom[3:], rtol=0, atol=1e-12 * scale)
+    assert momentum_drift(files) <= 1e-12
     # the gas is coarser than uniform at the finest spacing
     assert last['gas'].get_number_of_particles() < app.n_reference['gas']

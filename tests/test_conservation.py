@@ -9,12 +9,12 @@ gas in a periodic box with no gravity and no walls makes several hundred
 events, serial and with OpenMP; there the total momentum of both phases
 is conserved too.
 """
-import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
 from pysph_adaptive.scenes import scene_class
-from pysph_adaptive.testing import BoxScene, ConservationProbe
+from pysph_adaptive.testing import (BoxScene, ConservationProbe,
+                                    momentum_drift)
 
 TOL = 1e-12
 EVENTS = ['--band-every', 5, '--merge-every', 1, '--gamma-m', 0.7]
@@ -39,10 +39,7 @@ def probed_run(run, app, tmp_path, *args):
 def assert_exact(probe, min_splits=1, min_merges=1):
     assert probe.splits >= min_splits and probe.merges >= min_merges, (
         probe.splits, probe.merges)
-    assert probe.mass_error <= TOL
-    assert probe.momentum_error <= TOL
-    assert probe.com_error <= TOL
-    assert probe.pair_momentum_error <= TOL
+    assert probe.largest_error <= TOL
 
 
 def mass_over_run(tmp_path, fname):
@@ -81,15 +78,7 @@ def test_moving_drop_conserves_momentum_over_hundreds_of_events(
     assert probe.splits + probe.merges >= 300
     files = get_files(str(tmp_path), 'drop')
     assert len(files) == 4
-    ref = None
-    for f in files:
-        arrays = load(f)['arrays']
-        mom = sum(np.array([(pa.m * pa.u).sum(), (pa.m * pa.v).sum()])
-                  for pa in arrays.values())
-        scale = sum((pa.m * np.hypot(pa.u, pa.v)).sum()
-                    for pa in arrays.values())
-        ref = mom if ref is None else ref
-        assert np.all(np.abs(mom - ref) <= TOL * scale), (f, mom, ref)
+    assert momentum_drift(files) <= TOL
 
 
 def test_the_probe_catches_a_merge_that_loses_momentum(run, tmp_path,

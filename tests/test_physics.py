@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 from pysph.solver.utils import get_files, load
 
-from pysph_adaptive.testing import BoxScene
+from pysph_adaptive.testing import BoxScene, momentum_drift
 
 # p_ref = 200 Pa = 0.043 rho_g c_g^2.  With p_ref = 1e3 Pa (0.22 rho_g c_g^2)
 # the gas develops a growing spurious current (0.34 m/s after 800 steps).
@@ -70,17 +70,7 @@ def test_total_momentum_conserved_periodic(run, tmp_path, shift):
               '--c-liquid', '20', '--c-gas', '60', '--p-ref', '200',
               '--nx', '12', '--ny', '12', '--max-steps', 200, '--pfreq', 40,
               '--shepard-every', 20, *shift)
-    files = get_files(str(tmp_path), 'mom')
-    ref = None
-    for f in files:
-        arrays = load(f)['arrays']
-        mom = sum(np.array([(pa.m * pa.u).sum(), (pa.m * pa.v).sum()])
-                  for pa in arrays.values())
-        scale = sum((pa.m * np.hypot(pa.u, pa.v)).sum()
-                    for pa in arrays.values())
-        if ref is None:
-            ref = mom
-        assert np.all(np.abs(mom - ref) < 1e-12 * scale), (f, mom, ref)
+    assert momentum_drift(get_files(str(tmp_path), 'mom')) < 1e-12
     assert app.solver.count == 200
 
 
