@@ -66,7 +66,8 @@ def drop_times(t_contact, t_end):
 def dam_runs(size):
     tf = '0.6'
     return [('adaptive', ['--tf', tf]),
-            ('as printed', ['--tf', tf, '--scheme-as-printed'])]
+            ('as printed', ['--tf', tf, '--scheme-as-printed']),
+            ('unrelaxed start', ['--tf', tf, '--relax-iterations', '0'])]
 
 
 #: ``--causes``: the dam break's front with one suspected cause of its
@@ -90,7 +91,8 @@ def cylinder_runs(size):
     return [('adaptive', base),
             ('as printed', base + ['--scheme-as-printed']),
             ('no sponge', base + ['--sponge-width', '0']),
-            ('sponge 0.1 m', base + ['--sponge-width', '0.1'])]
+            ('sponge 0.1 m', base + ['--sponge-width', '0.1']),
+            ('unrelaxed start', base + ['--relax-iterations', '0'])]
 
 
 def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):

@@ -337,6 +337,10 @@ class TwoPhaseApplication(Application):
         mon = self.stability_monitor()
         if mon is not None:
             summary['monitor_extremes'] = mon.extremes
+        relaxed = getattr(self, 'relaxed', None)
+        if relaxed is not None:
+            summary['initial_lattice_gradient_rms'] = dict(
+                before=relaxed[0], after=relaxed[1])
         print('pysph_adaptive: %s done: t = %.4g s, %d steps, particles %s, '
               'wall time %.1f s%s' % (self.__class__.__name__, self.solver.t,
                                       self.solver.count, counts,

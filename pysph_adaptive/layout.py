@@ -25,7 +25,8 @@ def lattice(lo, hi, dx):
 
 
 def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
-                                                                'gas')):
+                                                                'gas'),
+                 refine=None):
     """Points and spacings of each phase.
 
     Parameters
@@ -42,6 +43,9 @@ def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
         Periodicity, for the distance to the interface.
     phases : tuple
         Phases present.
+    refine : array, optional
+        Points ``(n, 2)`` the adaptive phases are refined around as around
+        the interface (:meth:`TwoPhaseApplication.refinement_points`).
 
     Returns
     -------
@@ -63,6 +67,8 @@ def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
             layout[ph] = (uniform[ph], dx)
             continue
         other = uniform['gas' if ph == 'liquid' else 'liquid']
+        if refine is not None and len(refine):
+            other = np.concatenate([other, refine])
         if ph == 'liquid':
             def inside(q):
                 return fluid(q) & liquid(q)
@@ -138,3 +144,85 @@ def disk(centre, radius, dx):
     if r > -0.25 * dx:
         pts.append(np.array([centre], float))
     return np.concatenate(pts)
+
+
+def relax_lattice(arrays, fluids, solids, kernel, dim=2, iterations=200,
+                  coeff=0.1, max_fraction=0.05, h_update=()):
+    r"""Even out the seams of a per-band lattice before the run starts.
+
+    Where two band lattices of :func:`phase_points` meet, the particles'
+    volumes do not tile space: :math:`\sum_j V_j \nabla_i \bar W_{ij}` is
+    far from zero there.  The pressure term of Eq. (12) sums
+    :math:`p_i + p_j` against that gradient, so in a liquid at rest under
+    a hydrostatic gauge pressure every seam pushes its particles with an
+    acceleration of order :math:`2 (p - p_b) / (\rho h)` -- many times
+    gravity -- and the whole tank rings at its acoustic period from the
+    first step.
+
+    This moves the fluid particles of ``fluids`` down the gradient of the
+    particle concentration (both phases and the ``solids`` counted as
+    filled space, the sum of
+    :class:`~pysph_adaptive.equations.ShiftConcentrationGradient`), a
+    shift :math:`\delta\mathbf r_i = -A\, h_i^2 \nabla C_i` with
+    :math:`|\delta\mathbf r_i| \le f_{max} h_i` per pass, ``iterations``
+    passes.  It changes positions only (mass, velocity and smoothing
+    length are untouched); the caller sets the densities for the new
+    positions.  Solids stay where they are.  The shift is the one the
+    scheme's particle shifting applies during a run, here without time.
+
+    ``h_update`` are the scheme's smoothing-length equations (the
+    neighbour count and Eq. 8 or 9, writing ``h_new``); with them every
+    pass also sets :math:`h_i` to its update, so the run's first step does
+    not change the kernels of a relaxed lattice and undo the balance.
+
+    Returns ``(before, after)``: the root mean square of
+    :math:`h_i |\nabla C_i|` over the fluid particles before the first and
+    after the last pass.
+    """
+    from pysph.sph.equation import Group
+    from pysph.tools.sph_evaluator import SPHEvaluator
+    from .equations import (ShiftConcentrationGradient,
+                            ShiftConcentrationGradientSolid)
+    if int(iterations) != iterations or iterations < 0:
+        raise ValueError('relax iterations must be an integer >= 0, got %r'
+                         % (iterations,))
+    if not (coeff > 0 and 0 < max_fraction <= 0.5):
+        raise ValueError('relax coeff must be > 0 and max_fraction in '
+                         '(0, 0.5], got %r, %r' % (coeff, max_fraction))
+    fluids, solids = list(fluids), list(solids)
+    eqs = [ShiftConcentrationGradient(dest=f, sources=fluids)
+           for f in fluids]
+    if solids:
+        eqs += [ShiftConcentrationGradientSolid(dest=f, sources=solids)
+                for f in fluids]
+    eqs += list(h_update)
+    ev = SPHEvaluator(arrays, [Group(equations=eqs)], dim=dim, kernel=kernel)
+    moving = [pa for pa in arrays if pa.name in fluids]
+    axes = 'xyz'[:dim]
+
+    def gradient_rms():
+        ev.update()
+        ev.evaluate(0.0, 0.0)
+        g2 = np.concatenate([
+            pa.h ** 2 * sum(pa.get('sh' + a) ** 2 for a in axes)
+            for pa in moving])
+        return float(np.sqrt(g2.mean())) if len(g2) else 0.0
+
+    before = gradient_rms()
+    after = before
+    for it in range(int(iterations)):
+        for pa in moving:
+            h = pa.h
+            shift = [-coeff * h * h * pa.get('sh' + a) for a in axes]
+            size = np.sqrt(sum(s * s for s in shift))
+            cap = max_fraction * h
+            scale = np.where(size > cap, cap / np.maximum(size, 1e-300), 1.0)
+            for a, s in zip(axes, shift):
+                pa.get(a)[:] += scale * s
+            if h_update:
+                pa.h[:] = pa.h_new
+        after = gradient_rms()
+    for pa in moving:
+        for a in 'xyz':
+            pa.get('sh' + a)[:] = 0.0
+    return before, after

@@ -341,7 +341,7 @@ class YangKongScheme(Scheme):
         forces = []
         for f in fx.phases:
             forces += self._continuity(f) + self._momentum(f)
-            forces += self._smoothing_length(f) + self._shifting(f)
+            forces += self.smoothing_length_terms(f) + self._shifting(f)
             forces.append(eq.TimeStepLimit(
                 dest=f, sources=None, c_acoustic=self.cfl,
                 c_force=self.cfl_force, c_visc=self.cfl_visc))
@@ -441,7 +441,7 @@ class YangKongScheme(Scheme):
                                            **fx.sponge))
         return terms
 
-    def _smoothing_length(self, f):
+    def smoothing_length_terms(self, f):
         """The neighbour count and Eq. (8) or (9) for phase ``f``."""
         fx = self.effects
         if fx.h_update == 'constant':

@@ -67,6 +67,10 @@ class DamBreakGate(TankScene):
         group.add_argument('--gate-speed', type=float, default=1.0,
                            dest='gate_speed', help='Lifting speed of the '
                            'gate, m/s, > 0 (default %(default)s).')
+        group.add_argument('--gate-refinement', action='store_true',
+                           dest='gate_refinement', default=False,
+                           help='Refine both phases around the gate as '
+                           'around the interface (default: off).')
 
     def consume_tank_options(self):
         o = self.options
@@ -106,17 +110,38 @@ class DamBreakGate(TankScene):
         # and one tank height more: it lifts until its lower edge is level
         # with the lid (create_tools) and then closes the slot, so no gas
         # leaves through it.
-        top = wx[:, 1].max() + 0.5 * o.dx
-        nx = self.gate_layers
-        ny = int(np.ceil((top + HEIGHT) / o.dx))
-        gx, gy = np.meshgrid(self.gate_x[0] + (np.arange(nx) + 0.5) * o.dx,
-                             (np.arange(ny) + 0.5) * o.dx)
-        arrays.append(make_solid('gate', gx.ravel(), gy.ravel(), o.dx,
-                                 v=o.gate_speed))
-        self.gate_x0 = gx.ravel().copy()
-        self.gate_y0 = gy.ravel().copy()
+        gx, gy = self.gate_points()
+        arrays.append(make_solid('gate', gx, gy, o.dx, v=o.gate_speed))
+        self.gate_x0 = gx.copy()
+        self.gate_y0 = gy.copy()
         self.scheme.setup_properties(arrays)
         return arrays
+
+    def gate_points(self):
+        """The gate's particles at t = 0: ``(x, y)``."""
+        o = self.options
+        wx, _ = self.wall_points()
+        top = wx[:, 1].max() + 0.5 * o.dx
+        ny = int(np.ceil((top + HEIGHT) / o.dx))
+        gx, gy = np.meshgrid(self.gate_x[0] + (np.arange(self.gate_layers) +
+                                               0.5) * o.dx,
+                             (np.arange(ny) + 0.5) * o.dx)
+        return gx.ravel(), gy.ravel()
+
+    def refinement_points(self):
+        """The gate's faces and lower edge (``--gate-refinement``): the
+        water that rushes into the gap under the lifting gate comes from
+        both sides, and with bands around the interface only, the deep
+        water beside the gate is coarser than the shallow layer."""
+        if not self.options.gate_refinement:
+            return None
+        gate = [pa for pa in getattr(self, 'particles', None) or []
+                if pa.name == 'gate']
+        if gate:
+            x, y = gate[0].x, gate[0].y
+        else:
+            x, y = self.gate_points()
+        return np.c_[x, y]
 
     def create_tools(self):
         from ..tools import StopPrescribedMotion

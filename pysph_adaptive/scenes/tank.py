@@ -13,7 +13,8 @@ import numpy as np
 
 from ..adaptivity import Box
 from ..app import TwoPhaseApplication
-from ..layout import hydrostatic_density, phase_points, tank_walls
+from ..layout import (hydrostatic_density, phase_points,
+                      relax_lattice, tank_walls)
 from ..scene import SceneEffects
 from ..scheme import make_fluid, make_solid
 
@@ -58,6 +59,11 @@ class TankScene(TwoPhaseApplication):
         ``q``, for the hydrostatic density."""
         raise NotImplementedError
 
+    def refinement_points(self):
+        """Points ``(n, 2)`` besides the interface that the adaptive phases
+        are refined around (a moving solid's edge), or ``None``."""
+        return None
+
     def sponge(self):
         """The keywords of an absorbing layer for sound in the liquid
         (``SceneEffects.sponge``), or ``None`` (none)."""
@@ -86,6 +92,11 @@ class TankScene(TwoPhaseApplication):
         group.add_argument('--coarsest-level', type=int, default=None,
                            dest='coarsest_level', help='Set --dx-max to '
                            'level N.')
+        group.add_argument('--relax-iterations', type=int, default=200,
+                           dest='relax_iterations', help='Passes that even '
+                           'out the seams of the adaptive initial lattice '
+                           'before the run, >= 0; 0: none (default '
+                           '%(default)s).')
         self.add_tank_options(group)
 
     def consume_scene_options(self):
@@ -108,6 +119,9 @@ class TankScene(TwoPhaseApplication):
         if not o.dx <= o.dx_max <= self.dx_max_limit:
             raise ValueError('dx-max must be in [dx = %g, %g] m, got %r'
                              % (o.dx, self.dx_max_limit, o.dx_max))
+        if o.relax_iterations < 0:
+            raise ValueError('relax-iterations must be >= 0, got %r'
+                             % o.relax_iterations)
         self.dx = o.dx
         self.consume_tank_options()
 
@@ -132,24 +146,56 @@ class TankScene(TwoPhaseApplication):
         box = Box(2, lo=(0.0, 0.0), hi=(self.width, self.height))
         layout, self.n_reference = phase_points(
             (0.0, 0.0), (self.width, self.height), o.dx, self.fluid_region,
-            self.is_liquid, self.effects.adaptive, box)
+            self.is_liquid, self.effects.adaptive, box,
+            refine=self.refinement_points())
         arrays, uid = [], 0
-        gas_pp = self.phase_props['gas']
         for ph in ('liquid', 'gas'):
             pts, ds = layout[ph]
-            pp = self.phase_props[ph]
-            pa = make_fluid(ph, pts[:, 0], pts[:, 1], ds, pp, uid_start=uid)
+            pa = make_fluid(ph, pts[:, 0], pts[:, 1], ds,
+                            self.phase_props[ph], uid_start=uid)
             uid += len(pts)
-            if ph == 'liquid':
-                surface = self.liquid_surface(pts)
-                p_air = gas_pp.rho_ref * G * (self.height - surface)
-                pa.rho[:] = hydrostatic_density(pts[:, 1], surface,
-                                                pp.rho_ref, pp.c, G, p_air)
-            else:
-                pa.rho[:] = hydrostatic_density(pts[:, 1], self.height,
-                                                pp.rho_ref, pp.c, G)
+            self.set_hydrostatic_density(pa)
             arrays.append(pa)
         return arrays
+
+    def set_hydrostatic_density(self, pa):
+        """The density of fluid ``pa`` at rest at its positions: the gas
+        under its own weight from the lid down, the liquid under the air
+        above its surface and its own weight."""
+        pp = self.phase_props[pa.name]
+        if pa.name == 'liquid':
+            surface = self.liquid_surface(np.c_[pa.x, pa.y])
+            p_air = self.phase_props['gas'].rho_ref * G * (self.height -
+                                                          surface)
+            pa.rho[:] = hydrostatic_density(pa.y, surface, pp.rho_ref, pp.c,
+                                            G, p_air)
+        else:
+            pa.rho[:] = hydrostatic_density(pa.y, self.height, pp.rho_ref,
+                                            pp.c, G)
+
+    def _create_particles(self, particle_factory, *args, **kw):
+        """The scene's particles; a new run (not a restart) then evens out
+        the seams of the adaptive lattice (:func:`relax_lattice`, option
+        ``--relax-iterations``) and sets the densities at rest again."""
+        super(TankScene, self)._create_particles(particle_factory, *args,
+                                                 **kw)
+        n = self.options.relax_iterations
+        if self.options.restart_file is not None or n == 0 or \
+                not self.effects.adaptive:
+            return
+        fluids = list(self.effects.phases)
+        h_update = [e for f in fluids
+                    for e in self.scheme.smoothing_length_terms(f)]
+        self.relaxed = relax_lattice(self.particles, fluids,
+                                     self.effects.solid_names,
+                                     self.solver.kernel, dim=2, iterations=n,
+                                     h_update=h_update)
+        if not self.options.quiet:
+            print('pysph_adaptive: initial lattice relaxed in %d passes: '
+                  'rms h|grad C| %.3g -> %.3g' % ((n,) + self.relaxed))
+        for pa in self.particles:
+            if pa.name in fluids:
+                self.set_hydrostatic_density(pa)
 
     def wall_points(self):
         """Points and spacings of the tank's walls (fine layers next to the
