@@ -651,16 +651,11 @@ class AdaptiveResolution(Tool):
         remove_trailing_ghosts(pa)
 
     def update_bands(self):
-        """Refresh ``ds_ref`` of every fluid particle (Eq. 19): the band of
-        its distance to the other phase, or to the app's
-        ``refinement_points()`` (if it has them) where those are nearer."""
+        """Refresh ``ds_ref`` of every fluid particle (Eq. 19)."""
         pos = {n: self._positions(pa) for n, pa in self.arrays.items()}
-        refine = getattr(self.app, 'refinement_points', lambda: None)()
         for name, pa in self.arrays.items():
             if name in self.specs:
                 other = [pos[o] for o in self.arrays if o != name]
-                if refine is not None and len(refine):
-                    other.append(np.asarray(refine)[:, :self.dim])
                 other = (np.concatenate(other) if other
                          else np.zeros((0, self.dim)))
                 d = interface_distance(pos[name], other, self.box)

@@ -25,8 +25,7 @@ def lattice(lo, hi, dx):
 
 
 def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
-                                                                'gas'),
-                 refine=None):
+                                                                'gas')):
     """Points and spacings of each phase.
 
     Parameters
@@ -43,9 +42,6 @@ def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
         Periodicity, for the distance to the interface.
     phases : tuple
         Phases present.
-    refine : array, optional
-        Points ``(n, 2)`` the adaptive phases are refined around as around
-        the interface (:meth:`TwoPhaseApplication.refinement_points`).
 
     Returns
     -------
@@ -67,8 +63,6 @@ def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
             layout[ph] = (uniform[ph], dx)
             continue
         other = uniform['gas' if ph == 'liquid' else 'liquid']
-        if refine is not None and len(refine):
-            other = np.concatenate([other, refine])
         if ph == 'liquid':
             def inside(q):
                 return fluid(q) & liquid(q)

@@ -67,10 +67,6 @@ class DamBreakGate(TankScene):
         group.add_argument('--gate-speed', type=float, default=1.0,
                            dest='gate_speed', help='Lifting speed of the '
                            'gate, m/s, > 0 (default %(default)s).')
-        group.add_argument('--gate-refinement', action='store_true',
-                           dest='gate_refinement', default=False,
-                           help='Refine both phases around the gate as '
-                           'around the interface (default: off).')
 
     def consume_tank_options(self):
         o = self.options
@@ -127,21 +123,6 @@ class DamBreakGate(TankScene):
                                                0.5) * o.dx,
                              (np.arange(ny) + 0.5) * o.dx)
         return gx.ravel(), gy.ravel()
-
-    def refinement_points(self):
-        """The gate's faces and lower edge (``--gate-refinement``): the
-        water that rushes into the gap under the lifting gate comes from
-        both sides, and with bands around the interface only, the deep
-        water beside the gate is coarser than the shallow layer."""
-        if not self.options.gate_refinement:
-            return None
-        gate = [pa for pa in getattr(self, 'particles', None) or []
-                if pa.name == 'gate']
-        if gate:
-            x, y = gate[0].x, gate[0].y
-        else:
-            x, y = self.gate_points()
-        return np.c_[x, y]
 
     def create_tools(self):
         from ..tools import StopPrescribedMotion

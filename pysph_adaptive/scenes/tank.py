@@ -59,11 +59,6 @@ class TankScene(TwoPhaseApplication):
         ``q``, for the hydrostatic density."""
         raise NotImplementedError
 
-    def refinement_points(self):
-        """Points ``(n, 2)`` besides the interface that the adaptive phases
-        are refined around (a moving solid's edge), or ``None``."""
-        return None
-
     def sponge(self):
         """The keywords of an absorbing layer for sound in the liquid
         (``SceneEffects.sponge``), or ``None`` (none)."""
@@ -146,8 +141,7 @@ class TankScene(TwoPhaseApplication):
         box = Box(2, lo=(0.0, 0.0), hi=(self.width, self.height))
         layout, self.n_reference = phase_points(
             (0.0, 0.0), (self.width, self.height), o.dx, self.fluid_region,
-            self.is_liquid, self.effects.adaptive, box,
-            refine=self.refinement_points())
+            self.is_liquid, self.effects.adaptive, box)
         arrays, uid = [], 0
         for ph in ('liquid', 'gas'):
             pts, ds = layout[ph]
