@@ -92,7 +92,7 @@ def cylinder_runs(size):
             ('as printed', base + ['--scheme-as-printed']),
             ('no sponge', base + ['--sponge-width', '0']),
             ('sponge 0.1 m', base + ['--sponge-width', '0.1']),
-            ('unrelaxed start', base + ['--relax-iterations', '0'])]
+            ('relaxed start', base + ['--relax-iterations', '200'])]
 
 
 def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):

@@ -74,3 +74,27 @@ def test_relax_iterations_must_not_be_negative(tmp_path, capsys):
         dam(tmp_path, '--relax-iterations', '-1')
     assert exc.value.code == 2
     assert 'relax-iterations' in capsys.readouterr().err
+
+
+def largest_kinetic_energy(tmp_path, *extra):
+    """The liquid's largest kinetic energy (J/m) over 0.015 s of the
+    quick dam break with its gate held (1e-6 m/s): a tank at rest."""
+    from pysph.solver.utils import get_files, load
+    app = scene_class('dam_break_gate')(fname='still')
+    app.setup(['-d', str(tmp_path), '-q', '--tf', '0.015', '--pfreq', '200',
+               '--gate-speed', '1e-6'] + list(extra))
+    app.solver.solve()
+    energy = []
+    for f in get_files(str(tmp_path), 'still'):
+        liq = load(f)['arrays']['liquid']
+        energy.append(0.5 * np.sum(liq.m * (liq.u ** 2 + liq.v ** 2)))
+    return max(energy)
+
+
+@pytest.mark.slow
+def test_a_relaxed_tank_at_rest_rings_less(tmp_path):
+    """Measured (4 -> 16 mm): 0.060 J/m relaxed, 0.154 unrelaxed (0.019
+    with the uniform 4 mm lattice); ~5 min."""
+    relaxed = largest_kinetic_energy(tmp_path / 'relaxed')
+    raw = largest_kinetic_energy(tmp_path / 'raw', '--relax-iterations', '0')
+    assert relaxed < 0.5 * raw, (relaxed, raw)

@@ -75,6 +75,11 @@ class CylinderWaterEntry(TankScene):
     dx_what = 'interface, cylinder'
     dx_limit = (DIAMETER / 10, 'D/10')
     dx_max_limit = DEPTH / 10
+    #: No relaxation of the initial lattice by default: the air squeezed
+    #: out of the wedge between the body and the water reaches 72 m/s in
+    #: the first dozen steps of the unrelaxed start, and a relaxed start
+    #: passes the monitor's 100 m/s there (step 11).
+    relax_default = 0
 
     def add_tank_options(self, group):
         group.add_argument('--body-density', type=float, default=500.0,

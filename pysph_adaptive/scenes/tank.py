@@ -40,6 +40,8 @@ class TankScene(TwoPhaseApplication):
     dx_limit = (np.inf, '')
     #: Largest coarsest spacing (m).
     dx_max_limit = np.inf
+    #: Default passes of :func:`relax_lattice` before a new run.
+    relax_default = 200
 
     # -- to be provided by tank scenes ---------------------------------
     def solids(self):
@@ -87,7 +89,8 @@ class TankScene(TwoPhaseApplication):
         group.add_argument('--coarsest-level', type=int, default=None,
                            dest='coarsest_level', help='Set --dx-max to '
                            'level N.')
-        group.add_argument('--relax-iterations', type=int, default=200,
+        group.add_argument('--relax-iterations', type=int,
+                           default=self.relax_default,
                            dest='relax_iterations', help='Passes that even '
                            'out the seams of the adaptive initial lattice '
                            'before the run, >= 0; 0: none (default '
