@@ -77,7 +77,9 @@ def test_full_disk_stops_cleanly_and_keeps_the_last_good_output(
         run(DamBreakGate(fname='dam'), tmp_path / 'full', *TINY, '--pfreq',
             10, '--max-steps', 60)
     assert exc.value.code == 4
-    err = capsys.readouterr().err.strip().splitlines()
+    # (with a cold compile cache Cython's warnings come first)
+    err = [line for line in capsys.readouterr().err.strip().splitlines()
+           if not line.startswith('warning: ')]
     assert len(err) == 1, err
     assert 'writing step 20' in err[0] and 'No space left on device' in \
         err[0] and 'dam_00010.hdf5' in err[0]
