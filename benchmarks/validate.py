@@ -397,11 +397,13 @@ def _pct(x):
     return '—' if x is None else '%.1f %%' % (100 * x)
 
 
-def report(scenes, size):
-    """Markdown tables of the results files, for docs/validation.md."""
+def report(scenes, size, tag=None):
+    """Markdown tables of the results files (``..._<tag>.json`` with a
+    tag), for docs/validation.md."""
     lines = []
     for scene in scenes:
-        fname = os.path.join(RESULTS, 'validation_%s_%s.json' % (scene, size))
+        fname = os.path.join(RESULTS, 'validation_%s_%s%s.json' % (
+            scene, size, '_' + tag if tag else ''))
         if not os.path.exists(fname):
             continue
         with open(fname) as fp:
@@ -485,7 +487,7 @@ def main(argv=None):
     o = p.parse_args(argv)
     scenes = list(SCENES) if o.scene == 'all' else [o.scene]
     if o.report:
-        print(report(scenes, o.size))
+        print(report(scenes, o.size, o.tag))
         return
     for scene in scenes:
         script, make_runs = SCENES[scene]

@@ -630,6 +630,13 @@ class AdaptiveResolution(Tool):
         self.records = []
         uids = [pa.uid for pa in self.arrays.values() if len(pa.uid)]
         self.next_uid = int(max(u.max() for u in uids)) + 1 if uids else 0
+        # A merge may remove the newest uid, so a restart cannot rebuild the
+        # counter from the uids alone: it is kept in the output files as
+        # the constant ``next_uid`` of every fluid array.
+        for pa in self.arrays.values():
+            if 'next_uid' in pa.constants:
+                self.next_uid = max(self.next_uid, int(pa.get('next_uid')[0]))
+        self._store_next_uid()
         if initial_refresh:
             self.update_bands()
         solver = getattr(app, 'solver', None)
@@ -645,6 +652,13 @@ class AdaptiveResolution(Tool):
 
     def _positions(self, pa):
         return np.column_stack([pa.get(c) for c in POSITION_PROPS[:self.dim]])
+
+    def _store_next_uid(self):
+        for pa in self.arrays.values():
+            if 'next_uid' in pa.constants:
+                pa.get('next_uid')[0] = float(self.next_uid)
+            else:
+                pa.add_constant('next_uid', [float(self.next_uid)])
 
     @staticmethod
     def _drop_ghosts(pa):
@@ -682,6 +696,7 @@ class AdaptiveResolution(Tool):
                 new = split(props, to_split, spec.lam, self.dim, self.box,
                             self.next_uid)
                 self.next_uid += len(to_split)
+                self._store_next_uid()
                 pa.add_particles(**new)
                 self.n_split += len(to_split)
                 events += len(to_split)
