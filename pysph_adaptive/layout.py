@@ -159,10 +159,12 @@ def relax_lattice(arrays, fluids, solids, kernel, dim=2, iterations=200,
     :class:`~pysph_adaptive.equations.ShiftConcentrationGradient`), a
     shift :math:`\delta\mathbf r_i = -A\, h_i^2 \nabla C_i` with
     :math:`|\delta\mathbf r_i| \le f_{max} h_i` per pass, ``iterations``
-    passes.  It changes positions only (mass, velocity and smoothing
-    length are untouched); the caller sets the densities for the new
-    positions.  Solids stay where they are.  The shift is the one the
-    scheme's particle shifting applies during a run, here without time.
+    passes.  Mass and velocity are untouched (and the smoothing length,
+    unless ``h_update`` is given); the caller sets the densities for the
+    new positions.  Solids stay where they are.  The shift follows the
+    same concentration gradient as the run's particle shifting
+    (:class:`~pysph_adaptive.equations.ParticleShift`), with a fixed
+    :math:`A h^2` in place of :math:`A h c \Delta t`.
 
     ``h_update`` are the scheme's smoothing-length equations (the
     neighbour count and Eq. 8 or 9, writing ``h_new``); with them every
