@@ -159,12 +159,10 @@ def relax_lattice(arrays, fluids, solids, kernel, dim=2, iterations=200,
     :class:`~pysph_adaptive.equations.ShiftConcentrationGradient`), a
     shift :math:`\delta\mathbf r_i = -A\, h_i^2 \nabla C_i` with
     :math:`|\delta\mathbf r_i| \le f_{max} h_i` per pass, ``iterations``
-    passes.  Mass and velocity are untouched (and the smoothing length,
-    unless ``h_update`` is given); the caller sets the densities for the
-    new positions.  Solids stay where they are.  The shift follows the
-    same concentration gradient as the run's particle shifting
-    (:class:`~pysph_adaptive.equations.ParticleShift`), with a fixed
-    :math:`A h^2` in place of :math:`A h c \Delta t`.
+    passes.  Mass and velocity are untouched (h too, unless ``h_update``
+    is given); the caller sets the densities.  Solids stay put.  It is
+    :class:`~pysph_adaptive.equations.ParticleShift` with :math:`A h^2`
+    in place of :math:`A h c \Delta t`.
 
     ``h_update`` are the scheme's smoothing-length equations (the
     neighbour count and Eq. 8 or 9, writing ``h_new``); with them every
