@@ -140,9 +140,10 @@ def scene_defaults(script):
     spec = importlib.util.spec_from_file_location(script[:-3], path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)
-    cls = next(c for c in vars(mod).values() if isinstance(c, type) and
-               issubclass(c, TwoPhaseApplication) and
-               c.__module__ == mod.__name__)
+    # the launcher imports its scene's class: the most derived one there
+    apps = [c for c in vars(mod).values() if isinstance(c, type) and
+            issubclass(c, TwoPhaseApplication)]
+    cls = max(apps, key=lambda c: len(c.__mro__))
     parser = cls(fname=script[:-3]).arg_parse
     return {dest: parser.get_default(dest) for dest in AS_PRINTED}
 

@@ -97,3 +97,19 @@ def test_column_front_against_martin_moyce():
     # the other series lies off this one by the experiment's scatter
     assert e['front_error_mean'] < 0.15
     assert abs(a['front_bias'] - e['front_bias'] - 0.1) < 1e-9
+
+
+def test_term_runs_read_each_launcher_s_defaults():
+    """``--terms`` reads the scene's option defaults from its launcher in
+    ``examples/`` (which imports the scene's class) and makes one run per
+    term whose printed form is not the default: every term of
+    ``--scheme-as-printed``, except shifting in the scenes that do not
+    shift (the cylinder and the 3D column)."""
+    v = load_benchmark('validate')
+    every = {'printed ' + key for key in v.AS_PRINTED}
+    for scene, (script, _) in sorted(v.SCENES.items()):
+        runs = dict(v.term_runs(script, ['--tf', '1']))
+        unshifted = scene in ('cylinder', 'column3d')
+        assert set(runs) == every - ({'printed shift_coeff'} if unshifted
+                                     else set()), scene
+        assert runs['printed gamma_m'] == ['--tf', '1', '--gamma-m', '0.7']
