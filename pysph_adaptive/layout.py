@@ -26,7 +26,8 @@ def lattice(lo, hi, dx):
 
 
 def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
-                                                                'gas')):
+                                                                'gas'),
+                 parity_axes=()):
     """Points and spacings of each phase.
 
     Parameters
@@ -43,6 +44,9 @@ def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
         Periodicity, for the distance to the interface.
     phases : tuple
         Phases present.
+    parity_axes : tuple
+        Axes along which every band's lattice keeps the finest lattice's
+        column count modulo 2 (``adaptive_lattice``).
 
     Returns
     -------
@@ -71,7 +75,7 @@ def phase_points(lo, hi, dx, fluid, liquid, specs, box, phases=('liquid',
             def inside(q):
                 return fluid(q) & ~liquid(q)
         layout[ph] = adaptive_lattice(lo, hi, inside, other, spec, box,
-                                      dim=len(lo))
+                                      dim=len(lo), parity_axes=parity_axes)
     return layout, n_uniform
 
 

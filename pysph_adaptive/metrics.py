@@ -175,3 +175,54 @@ def grid(xmin, xmax, ymin, ymax, cell):
     xs = np.arange(xmin + 0.5 * cell, xmax, cell)
     ys = np.arange(ymin + 0.5 * cell, ymax, cell)
     return np.meshgrid(xs, ys)
+
+
+
+def _cubic_spline(q, dim):
+    """Eq. (18) without the 1/h^dim factor, in 2D or 3D."""
+    w = np.where(q < 1.0, (2.0 - q)**3 - 4.0 * (1.0 - q)**3,
+                 np.where(q < 2.0, (2.0 - q)**3, 0.0))
+    return w * (5.0 / (14.0 * np.pi) if dim == 2 else 1.0 / (4.0 * np.pi))
+
+
+def axis_interface_y(r, y, vol, h, phase, dim=2, step_fraction=0.05):
+    """Height of the lowest point on an axis where marked liquid dominates.
+
+    ``r, y, vol, h`` are the fluid particles' (both phases') distances
+    from the axis, heights, volumes m/rho and smoothing lengths; ``phase``
+    is 2 for the marked liquid (a drop), 1 for other liquid, 0 for gas.
+    Along the axis the kernel-weighted volume fractions (cubic spline,
+    Eq. 18, each particle's own h) are sampled every ``step_fraction`` of
+    the smallest h:
+
+    .. math:: \\phi(y) = \\frac{\\sum_{liquid} V_j W_j}{\\sum_{fluid} V_j W_j},
+       \\qquad c(y) = \\frac{\\sum_{marked} V_j W_j}{\\sum_{liquid} V_j W_j}.
+
+    The answer is the lowest sample with both >= 1/2, less half a sample:
+    the marked liquid's surface facing gas, or its boundary with the other
+    liquid (midway between their rows).  Unlike the lowest marked particle
+    within a window of the axis, this does not jump by a spacing when that
+    particle drifts sideways out of the window, and a gas particle on the
+    axis inside the liquid (one of several within the kernel's support)
+    does not cut the liquid.  NaN where no marked liquid is within a
+    support of the axis.
+    """
+    r, y = np.asarray(r, float), np.asarray(y, float)
+    vol, h = np.asarray(vol, float), np.asarray(h, float)
+    phase = np.asarray(phase)
+    near = r < 2.0 * h
+    if not (near & (phase == 2)).any():
+        return np.nan
+    r, y, vol, h, phase = r[near], y[near], vol[near], h[near], phase[near]
+    step = step_fraction * h.min()
+    top = y[phase == 2].max()
+    ys = np.arange(top, y.min() - 2.0 * h.max(), -step)
+    q = np.hypot(r[None, :], ys[:, None] - y[None, :]) / h[None, :]
+    vw = vol * _cubic_spline(q, dim) / h**dim
+    fluid = vw.sum(axis=1)
+    liquid = vw[:, phase > 0].sum(axis=1)
+    marked = vw[:, phase == 2].sum(axis=1)
+    inside = (liquid >= 0.5 * fluid) & (marked >= 0.5 * liquid) & (fluid > 0)
+    if not inside.any():
+        return np.nan
+    return ys[np.nonzero(inside)[0].max()] - 0.5 * step

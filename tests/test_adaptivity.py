@@ -388,6 +388,27 @@ def test_adaptive_lattice_starts_in_band_and_fills_the_region():
         0.04, rel=0.01)
 
 
+@pytest.mark.parametrize('axes', [(0,), ()])
+def test_adaptive_lattice_bands_share_the_finest_parity(axes):
+    """The wet film's box: 200 finest columns (0.1 mm in 20 mm), so none on
+    the mid-plane; at 0.12 mm the nearest count, 167, puts a coarse column
+    on it.  Matched, every band has an even count and no column there."""
+    spec = AdaptivePhase(ds_min=1e-4, ds_max=1.2e-4, cr=1.2)
+    box = Box(2, lo=(0, 0), hi=(0.02, 0.01), periodic=(True, False))
+    liquid = np.column_stack([np.arange(0.5e-4, 0.02, 1e-4),
+                              np.full(200, 0.5e-4)])
+    pts, ds = adaptive_lattice((0, 0), (0.02, 0.01),
+                               lambda q: q[:, 1] > 2e-4, liquid, spec, box,
+                               parity_axes=axes)
+    match = bool(axes)
+    coarse = pts[ds > 1.1e-4]
+    assert len(coarse)
+    on_axis = np.abs(coarse[:, 0] - 0.01) < 1e-9
+    assert on_axis.any() != match
+    columns = np.unique(np.round(coarse[:, 0] / 1e-7))
+    assert (len(columns) % 2 == 0) == match
+
+
 @pytest.mark.parametrize('periodic', [(False, False), (True, False),
                                       (True, True)])
 def test_merge_pairs_near_candidates_equal_a_full_search(periodic):
@@ -436,7 +457,8 @@ def _volume_sum(pts, ds, probes):
 
 @pytest.mark.parametrize('cr, offset', [(1.05, 0.0025), (1.1, 0.001),
                                         (1.2, 0.0025)])
-def test_adaptive_lattice_leaves_no_hole_at_band_edges(cr, offset):
+@pytest.mark.parametrize('axes', [(), (0,)])
+def test_adaptive_lattice_leaves_no_hole_at_band_edges(cr, offset, axes):
     """A flat interface, 5 -> 20 mm (the cylinder tank's liquid).  Band
     membership decided point by point used to leave holes where bands
     meet (a whole row missing at C_r = 1.1: volume sum 0.595; 0.591 at
@@ -446,7 +468,7 @@ def test_adaptive_lattice_leaves_no_hole_at_band_edges(cr, offset):
     gas = np.column_stack([np.arange(0.0025, 1, 0.005),
                            np.full(200, 0.5 + offset)])
     pts, ds = adaptive_lattice((0, 0), (1, 0.8), lambda q: q[:, 1] < 0.5,
-                               gas, spec, box)
+                               gas, spec, box, parity_axes=axes)
     probes = np.mgrid[0.3:0.7:81j, 0.1:0.48:153j].reshape(2, -1).T
     s = _volume_sum(pts, ds, probes)
     assert s.min() > 0.68, s.min()

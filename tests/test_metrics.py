@@ -113,3 +113,41 @@ def test_3d_colour_is_one_inside_across_the_periodic_sides_and_a_shift_is_measur
     assert interface_length(low > 0.5, 0.05) == pytest.approx(4.0)
     assert mean_interface_distance(high > 0.5, low > 0.5, 0.05) == \
         pytest.approx(0.2)
+
+
+def _film_and_drop(dx=1e-4, top=30, boundary=15):
+    """A lattice: rows below ``boundary`` unmarked liquid, above it drop."""
+    X, Y = np.meshgrid((np.arange(-20, 20) + 0.5) * dx,
+                       (np.arange(top) + 0.5) * dx)
+    x, y = X.ravel(), Y.ravel()
+    phase = np.where(y > boundary * dx, 2, 1)
+    return x, y, np.full(x.size, dx * dx), np.full(x.size, 1.5 * dx), phase
+
+
+def test_axis_interface_at_the_drop_film_boundary():
+    from pysph_adaptive.metrics import axis_interface_y
+    dx = 1e-4
+    x, y, v, h, ph = _film_and_drop(dx)
+    yi = axis_interface_y(np.abs(x), y, v, h, ph)
+    assert abs(yi - 15 * dx) < 0.1 * dx
+
+
+def test_axis_interface_at_a_free_surface_and_through_a_gas_particle():
+    """Above a gas gap the answer is the drop's surface, half a spacing
+    below its last row; a gas particle on the axis inside the drop does
+    not move the drop--film boundary."""
+    from pysph_adaptive.metrics import axis_interface_y
+    dx = 1e-4
+    x, y, v, h, ph = _film_and_drop(dx)
+    gap = (y > 10 * dx) & (y < 15 * dx)
+    ph = np.where(gap, 0, ph)
+    yi = axis_interface_y(np.abs(x), y, v, h, ph)
+    assert abs(yi - 15 * dx) < 0.15 * dx
+    x, y, v, h, ph = _film_and_drop(dx)
+    x = np.r_[x, 0.0]
+    y = np.r_[y, 18 * dx]
+    v, h, ph = np.r_[v, dx * dx], np.r_[h, 1.5 * dx], np.r_[ph, 0]
+    yi = axis_interface_y(np.abs(x), y, v, h, ph)
+    assert abs(yi - 15 * dx) < 0.1 * dx
+    assert np.isnan(axis_interface_y(np.abs(x), y, v, h,
+                                     np.where(ph == 2, 1, ph)))

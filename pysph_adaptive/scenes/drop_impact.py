@@ -16,6 +16,7 @@ from ..adaptivity import Box
 from ..app import TwoPhaseApplication
 from ..domain import domain_manager
 from ..layout import hydrostatic_density, lattice, phase_points
+from ..metrics import axis_interface_y
 from ..scene import SceneEffects
 from ..scheme import make_fluid, make_solid
 
@@ -219,13 +220,17 @@ class DropImpact(TwoPhaseApplication):
     def create_particles(self):
         """Both phases on their bands' lattices, the drop moving down, the
         film (or pool) hydrostatic, the floor below; in 3D (``dim = 3``)
-        the box's depth along z equals its width."""
+        the box's depth along z equals its width.  Along the periodic axes
+        every band keeps the finest lattice's column count modulo 2, so no
+        coarse gas column lies on the impact axis between the drop's two
+        central columns (``adaptive_lattice``'s ``parity_axes``)."""
         dx, w, dim = self.dx, self.width, self.dim
         box = self.box()
         layout, self.n_reference = phase_points(
             box.lo, box.hi, dx,
             lambda q: np.ones(len(q), bool), self.liquid_region,
-            self.effects.adaptive, box, self.effects.phases)
+            self.effects.adaptive, box, self.effects.phases,
+            parity_axes=(0, 2) if dim == 3 else (0,))
         arrays, uid = [], 0
         for ph in self.effects.phases:
             pts, ds = layout[ph]
@@ -263,25 +268,43 @@ class DropImpact(TwoPhaseApplication):
                               mirror_in_y=True)
 
     # -- measured quantities -------------------------------------------
+    def axis_distance(self, x, z):
+        """Distance from the impact axis (x = half the width; 2D)."""
+        return np.abs(x - 0.5 * self.width)
+
     def drop_penetration(self, arrays):
-        """How far the lowest drop particle near the impact axis (within
-        1.5 spacings) lies below the undisturbed surface: the drop's
-        lowest particle centre plus half a spacing, below ``film`` (0 at
-        contact).  Drop particles are those the drop was made of (by
-        ``uid``); a split child or a merged pair's new particle is not
-        one, which near the axis does not happen early (the finest band).
-        The reference is the interface speed U/2 of equal-density impact
+        """How far the drop's liquid on the impact axis reaches below the
+        undisturbed surface ``film`` (0 at contact): the lowest point on
+        the axis where the liquid's volume fraction and the drop's share
+        of that liquid both exceed 1/2
+        (:func:`~pysph_adaptive.metrics.axis_interface_y`).  Drop
+        particles are those the drop was made of (by ``uid``); a split
+        child or a merged pair's new particle is not one, which near the
+        axis does not happen early (the finest band).
+
+        The lowest drop particle within a window of the axis, the measure
+        before this one, jumped by a spacing whenever that particle
+        drifted sideways out of the window (the drop's bottom row splays
+        outwards at impact).  The reference is the interface speed U/2 of
+        equal-density impact
         (:func:`~pysph_adaptive.references.equal_density_interface`)."""
-        liq = arrays['liquid']
         uids = getattr(self, 'drop_uids', None)
         if uids is None:
             return np.nan
-        mine = np.isin(liq.get('uid'), uids)
-        near = mine & (np.abs(liq.get('x') - 0.5 * self.width)
-                       < 1.5 * self.dx)
-        if not near.any():
-            return np.nan
-        return self.film - (liq.get('y')[near].min() - 0.5 * self.dx)
+        liq = arrays['liquid']
+        fluids = [liq] + ([arrays['gas']] if 'gas' in arrays else [])
+
+        def cat(name):
+            return np.concatenate([a.get(name) for a in fluids])
+
+        zs = cat('z') if self.dim == 3 else None
+        phase = np.concatenate(
+            [np.where(np.isin(liq.get('uid'), uids), 2, 1)]
+            + [np.zeros(len(a.get('x')), int) for a in fluids[1:]])
+        y = axis_interface_y(self.axis_distance(cat('x'), zs), cat('y'),
+                             cat('m') / cat('rho'), cat('h'), phase,
+                             dim=self.dim)
+        return self.film - y
 
     def crown(self, arrays):
         """Crown height above the undisturbed surface and crown width.

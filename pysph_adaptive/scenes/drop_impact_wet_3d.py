@@ -97,17 +97,6 @@ class DropImpactWet3D(DropImpactWet):
         return p[p[:, 1] > self.film + 0.5 * self.dx]
 
     # -- measured quantities -------------------------------------------
-    def drop_penetration(self, arrays):
-        """As in 2D (:meth:`DropImpact.drop_penetration`), near the axis
-        within 1.5 spacings of radius."""
-        liq = arrays['liquid']
-        mine = np.isin(liq.get('uid'), self.drop_uids)
-        near = mine & (self.axis_distance(liq.get('x'), liq.get('z'))
-                       < 1.5 * self.dx)
-        if not near.any():
-            return np.nan
-        return self.film - (liq.get('y')[near].min() - 0.5 * self.dx)
-
     def crown(self, arrays):
         """Crown height above the film's initial top row and crown radius.
 
