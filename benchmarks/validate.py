@@ -38,6 +38,7 @@ series, every command line, the commit) and
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -112,7 +113,9 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             drop_times(t_contact, t_end)]
     return [('adaptive', base), ('uniform', base + ['--no-adaptive']),
             ('gas-only shifting', base + ['--shift-phases', 'gas']),
-            ('as printed', base + ['--scheme-as-printed'])]
+            ('as printed', base + ['--scheme-as-printed']),
+            ('liquid shift 0.3', base + ['--shift-coeff-liquid', '0.3']),
+            ('liquid shift 0.1', base + ['--shift-coeff-liquid', '0.1'])]
 
 
 def column_runs(size):
@@ -535,7 +538,9 @@ def report(scenes, size, tag=None):
                 row += [f(r.get(key)) for key, f in cells]
                 row.append(_fmt(res['wall_times'].get(label), '%.0f'))
                 lines.append('| %s |' % ' | '.join(row))
-        lines += ['', 'Reproduce: `%s`' % res['command']]
+        # where the runs wrote their output is this machine's business
+        command = re.sub(r' --work-dir(=| )\S+', '', res['command'])
+        lines += ['', 'Reproduce: `%s`' % command]
     return '\n'.join(lines)
 
 

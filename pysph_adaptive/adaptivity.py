@@ -455,6 +455,20 @@ def merge(props, keep, drop, dim, box=None):
 # ---------------------------------------------------------------------------
 # Initial adaptive lattice
 # ---------------------------------------------------------------------------
+def _lattice_counts(size, ds, n_finest=None, parity_axes=()):
+    """Rows of a cell-centred lattice of spacing ``ds`` along each side of
+    ``size``: the nearest whole number, or along ``parity_axes`` the
+    nearest one with the parity of ``n_finest``."""
+    exact = np.asarray(size, float) / ds
+    n = np.maximum(np.round(exact).astype(int), 1)
+    if n_finest is None:
+        return n
+    odd = ((n - n_finest) % 2 == 1) & np.isin(np.arange(len(n)),
+                                               parity_axes)
+    other = np.where(n > exact, n - 1, n + 1)
+    return np.maximum(np.where(odd, other, n), 1)
+
+
 def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
                      min_gap=0.6, fill_gap=0.75, parity_axes=()):
     """Initial points of an adaptive phase, already at their band spacing.
@@ -487,11 +501,10 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
     layer at 4 mm, liquid 0.2 mm below the gas, and gas at 384 m/s after
     one step.
 
-    Along the axes in ``parity_axes`` every band's lattice has as many
-    columns as the finest one, modulo 2 (the nearest count of that
-    parity), so that the box's mid-plane normal to that axis is a lattice
-    line of every band or of none; the drop scenes ask for it along their
-    periodic axes.  With a count of the other parity, a drop
+    Along ``parity_axes`` every band's lattice has the finest one's column
+    count modulo 2, so that the box's mid-plane normal to that axis is a
+    lattice line of every band or of none (the drop scenes ask for it
+    along their periodic axes).  With a count of the other parity, a drop
     centred in the wet film's 20 mm periodic box had its finest liquid
     columns at +-dx/2 from the axis and a coarse gas column on it: that gas
     particle, pressed into the gap between the drop's two central columns
@@ -506,16 +519,9 @@ def adaptive_lattice(lo, hi, inside, interface_points, spec, box, dim=2,
     hi = np.asarray(hi, float)[:dim]
     pts_all, ds_all = [], []
     ds_finest = spec.spacings()[0]
-    n_finest = np.maximum(np.round((hi - lo) / ds_finest).astype(int), 1)
+    n_finest = _lattice_counts(hi - lo, ds_finest)
     for k, ds in enumerate(spec.spacings()):
-        n = np.maximum(np.round((hi - lo) / ds).astype(int), 1)
-        if k:
-            # as many columns as the finest lattice, modulo 2, along
-            # parity_axes (see docstring)
-            up = np.round((hi - lo) / ds) > (hi - lo) / ds
-            odd = ((n - n_finest) % 2 == 1) & np.isin(np.arange(dim),
-                                                       parity_axes)
-            n = np.maximum(np.where(odd, np.where(up, n - 1, n + 1), n), 1)
+        n = _lattice_counts(hi - lo, ds, n_finest, parity_axes)
         step = (hi - lo) / n
         axes = [lo[a] + (np.arange(n[a]) + 0.5) * step[a] for a in range(dim)]
         grid = np.column_stack([g.ravel() for g in

@@ -17,6 +17,7 @@ import csv
 import json
 import os
 import platform
+import shlex
 import subprocess
 import sys
 import time
@@ -39,7 +40,7 @@ def provenance(argv=None):
     return dict(commit=git('rev-parse', 'HEAD') or 'unknown',
                 dirty=bool(git('status', '--porcelain',
                                '--untracked-files=no')),
-                command=' '.join(['python'] + list(argv)))
+                command=shlex.join(['python'] + list(argv)))
 
 
 def write_results(fname, result, argv=None):

@@ -272,6 +272,9 @@ OPTIONS = (
        note='dr = -A h c dt grad C; 0 = off'),
     _O('shift_phases', 'all', 'phases shifted when --shift-coeff > 0',
        kind='text', note='comma-separated, or all'),
+    _O('shift_coeff_liquid', None, "the liquid's shifting strength, if "
+       'shifted', lo=0, none_ok=True, auto='--shift-coeff',
+       param='shift_coeff_liquid'),
     _O('cfl_acoustic', 0.25, 'safety factor of the acoustic time-step '
        'limit', lo=0, hi=1, lo_open=True, param='cfl'),
     _O('cfl_force', 0.25, 'safety factor of the force time-step limit',

@@ -212,6 +212,12 @@ class YangKongScheme(Scheme):
         :class:`~pysph_adaptive.equations.ParticleShift` (not in the
         paper); 0 (default) is the scheme as printed.  The drop scenes and
         the dam break set 1 (docs/parameters.md).
+    shift_coeff_liquid : float or None
+        The liquid's A where it is shifted; None (default) takes
+        ``shift_coeff``.  Shifting the liquid holds back a drop's contact
+        with liquid of its own density (docs/validation.md), so a drop
+        scene may want the gas ordered at full strength and the liquid
+        less.
     """
 
     def __init__(self, effects, phase_props, dim=2, shift_phases=(),
@@ -486,8 +492,10 @@ class YangKongScheme(Scheme):
         if solids:
             terms.append(eq.ShiftConcentrationGradientSolid(dest=f,
                                                             sources=solids))
-        terms.append(eq.ParticleShift(dest=f, sources=None,
-                                      coeff=self.shift_coeff))
+        coeff = self.shift_coeff
+        if f == 'liquid' and self.shift_coeff_liquid is not None:
+            coeff = self.shift_coeff_liquid
+        terms.append(eq.ParticleShift(dest=f, sources=None, coeff=coeff))
         return terms
 
     def _rigid_bodies(self):

@@ -317,3 +317,21 @@ def test_wall_count_by_volume_takes_the_solids_out_of_the_count():
         else:
             assert all('wall' in e.sources for e in counts)
             assert not by_vol
+
+
+def test_the_liquid_can_be_shifted_less_than_the_gas():
+    """``shift_coeff_liquid`` sets the liquid's A alone; unset, both
+    phases take ``shift_coeff``."""
+    fx = SceneEffects(solids={'wall': 'fixed'})
+    props = {'liquid': default_liquid(), 'gas': default_gas()}
+
+    def coeffs(**kw):
+        s = YangKongScheme(effects=fx, phase_props=props, dim=2,
+                           shift_coeff=1.0, shift_phases=('liquid', 'gas'),
+                           **kw)
+        return {e.dest: e.coeff for e in all_equations(s)
+                if isinstance(e, eq.ParticleShift)}
+    assert coeffs() == {'liquid': 1.0, 'gas': 1.0}
+    assert coeffs(shift_coeff_liquid=0.3) == {'liquid': 0.3, 'gas': 1.0}
+    with pytest.raises(ValueError, match='shift_coeff_liquid'):
+        coeffs(shift_coeff_liquid=-0.1)

@@ -31,8 +31,8 @@ BOUNDS = {
     # speed rebound of 0.0808 m/s (without it 0.0563 and 0.351); ~6 min
     'cylinder': dict(band_error_max=0.062,
                      speed_rebound_after_half_immersion_m_s=0.081),
-    'wet': dict(error_rel=0.60),            # measured 0.595; ~1 min
-    'pool': dict(error_rel=0.71),           # measured 0.703; ~2 min
+    'wet': dict(error_rel=0.41),            # measured 0.405; ~1 min
+    'pool': dict(error_rel=0.68),           # measured 0.678; ~1 min
     'dry': dict(lagging_fraction=0.0),      # measured 0; ~2 min
     # the 3D column's front against Martin & Moyce: measured 0.138; ~6 min
     'column3d': dict(front_error_mean=0.14),

@@ -115,11 +115,10 @@ class DropImpact(TwoPhaseApplication):
     #: Particle shifting (A = 1, both phases) is on: without it the flat
     #: film goes unstable before the drop touches it (docs/parameters.md).
     #: It costs accuracy at the impact: shifting the liquid holds back the
-    #: drop--liquid interface, which should move at half the impact speed.
-    #: ``--shift-phases gas`` keeps it (0.1 ms after contact on the pool:
-    #: 0.21 mm down against 0.02 mm, 0.25 mm in theory), but the unshifted
-    #: wet film's liquid exceeds the density monitor at 1.18 ms
-    #: (docs/validation.md).
+    #: drop--liquid interface, which should move at half the impact speed;
+    #: with the liquid unshifted (``--shift-phases gas``) the interface
+    #: keeps that speed but the wet film and the pool stop long before
+    #: the paper's end time (docs/validation.md).
     defaults = dict(c_gas=300.0, adaptive=True, cr_gas=1.2, shift_coeff=1.0,
                     tf=0.25e-3, level=1, coarsest_level=0, drops=1)
     #: The paper's spacings, 0.025-0.2 mm (Level 3 -> 0, Table 1), to its

@@ -17,8 +17,8 @@ Particle shifting (``--shift-coeff 1``) is on by default.  Without it
 interface goes unstable before contact at these sound speeds
 (docs/stability.md); with it the quick size runs through the impact to
 the paper's 2 ms (``--size medium``).  Shifting the liquid holds back the
-drop's penetration into the film (``--shift-phases gas`` keeps it, to
-about 1.2 ms; docs/validation.md).
+drop's penetration into the film; ``--shift-phases gas`` keeps it but
+the film's surface then goes unstable near 1 ms (docs/stability.md).
 
 Measured: crown height and width (``results.json``, ``*_measured.png``).
 Output: PySPH files (``pysph view``, ``pysph dump_vtk``) and PNGs by phase,
