@@ -198,9 +198,11 @@ def axis_interface_y(r, y, vol, h, phase, dim=2, step_fraction=0.05):
     .. math:: \\phi(y) = \\frac{\\sum_{liquid} V_j W_j}{\\sum_{fluid} V_j W_j},
        \\qquad c(y) = \\frac{\\sum_{marked} V_j W_j}{\\sum_{liquid} V_j W_j}.
 
-    The answer is the lowest sample with both >= 1/2, less half a sample:
-    the marked liquid's surface facing gas, or its boundary with the other
-    liquid (midway between their rows).  Unlike the lowest marked particle
+    The answer is the lowest sample with both, and the liquid's colour
+    :math:`\\sum_{liquid} V_j W_j`, >= 1/2, less half a sample: the marked
+    liquid's surface facing gas or a wall (where the colour falls to 1/2;
+    the fractions alone would run on below a wall, which has no fluid), or
+    its boundary with the other liquid (midway between their rows).  Unlike the lowest marked particle
     within a window of the axis, this does not jump by a spacing when that
     particle drifts sideways out of the window, and a gas particle on the
     axis inside the liquid (one of several within the kernel's support)
@@ -222,7 +224,7 @@ def axis_interface_y(r, y, vol, h, phase, dim=2, step_fraction=0.05):
     fluid = vw.sum(axis=1)
     liquid = vw[:, phase > 0].sum(axis=1)
     marked = vw[:, phase == 2].sum(axis=1)
-    inside = (liquid >= 0.5 * fluid) & (marked >= 0.5 * liquid) & (fluid > 0)
+    inside = (liquid >= 0.5) & (liquid >= 0.5 * fluid) & (marked >= 0.5 * liquid)
     if not inside.any():
         return np.nan
     return ys[np.nonzero(inside)[0].max()] - 0.5 * step

@@ -151,3 +151,13 @@ def test_axis_interface_at_a_free_surface_and_through_a_gas_particle():
     assert abs(yi - 15 * dx) < 0.1 * dx
     assert np.isnan(axis_interface_y(np.abs(x), y, v, h,
                                      np.where(ph == 2, 1, ph)))
+
+
+def test_axis_interface_stops_at_a_wall():
+    """Drop liquid down to the floor: the answer is the floor (where the
+    liquid's colour falls to 1/2), not a support below it."""
+    from pysph_adaptive.metrics import axis_interface_y
+    dx = 1e-4
+    x, y, v, h, ph = _film_and_drop(dx, boundary=-1)
+    yi = axis_interface_y(np.abs(x), y, v, h, ph)
+    assert abs(yi) < 0.1 * dx
