@@ -39,6 +39,7 @@ import argparse
 import json
 import os
 import re
+import shlex
 import subprocess
 import sys
 import time
@@ -188,10 +189,10 @@ def run_scene(script, args, out_dir, size, reuse):
         status = None
     wall = time.perf_counter() - t0
     if not os.path.exists(res_file):
-        return dict(command=' '.join(cmd[1:]), status=status, failed=True)
+        return dict(command=shlex.join(cmd[1:]), status=status, failed=True)
     with open(res_file) as fp:
         res = json.load(fp)
-    res.update(command=' '.join(cmd[1:]), status=status,
+    res.update(command=shlex.join(cmd[1:]), status=status,
                wall_time_of_call=wall)
     return res
 
@@ -592,7 +593,7 @@ def main(argv=None):
             result['runs'][label]['status'] = res.get('status')
             result['runs'][label]['last_output_t'] = (
                 res['t'][-1] if res.get('t') else None)
-        result.update(scene=scene, size=o.size, command=' '.join(
+        result.update(scene=scene, size=o.size, command=shlex.join(
             ['python', 'benchmarks/validate.py'] + (argv if argv is not None
                                                      else sys.argv[1:])),
             runs_commands={k: v['command'] for k, v in runs.items()},

@@ -19,7 +19,9 @@ from pysph_adaptive.testing import (BoxScene, ConservationProbe,
 TOL = 1e-12
 EVENTS = ['--band-every', 5, '--merge-every', 1, '--gamma-m', 0.7]
 SCENES = {
-    'drop_impact_wet': [],
+    # gamma_s near 2 gamma_m: its initial lattice (bands at the finest
+    # lattice's column parity) splits nothing in 100 steps at 1.5
+    'drop_impact_wet': ['--gamma-s', 1.45],
     'drop_impact_dry': ['--drops', 3, '--cr-gas', 1.2],
     'drop_impact_pool': ['--cr-gas', 1.2, '--cr-liquid', 1.2],
     'cylinder_water_entry': ['--dx', 0.008, '--dx-max', 0.032],
