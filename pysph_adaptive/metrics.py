@@ -202,12 +202,13 @@ def axis_interface_y(r, y, vol, h, phase, dim=2, step_fraction=0.05):
     :math:`\\sum_{liquid} V_j W_j`, >= 1/2, less half a sample: the marked
     liquid's surface facing gas or a wall (where the colour falls to 1/2;
     the fractions alone would run on below a wall, which has no fluid), or
-    its boundary with the other liquid (midway between their rows).  Unlike the lowest marked particle
-    within a window of the axis, this does not jump by a spacing when that
-    particle drifts sideways out of the window, and a gas particle on the
-    axis inside the liquid (one of several within the kernel's support)
-    does not cut the liquid.  NaN where no marked liquid is within a
-    support of the axis.
+    its boundary with the other liquid (midway between their rows).
+
+    Unlike the lowest marked particle within a window of the axis, this
+    does not jump by a spacing when that particle drifts sideways out of
+    the window, and a gas particle on the axis inside the liquid (one of
+    several within the kernel's support) does not cut the liquid.  NaN
+    where no marked liquid is within a support of the axis.
     """
     r, y = np.asarray(r, float), np.asarray(y, float)
     vol, h = np.asarray(vol, float), np.asarray(h, float)
@@ -224,7 +225,8 @@ def axis_interface_y(r, y, vol, h, phase, dim=2, step_fraction=0.05):
     fluid = vw.sum(axis=1)
     liquid = vw[:, phase > 0].sum(axis=1)
     marked = vw[:, phase == 2].sum(axis=1)
-    inside = (liquid >= 0.5) & (liquid >= 0.5 * fluid) & (marked >= 0.5 * liquid)
+    inside = ((liquid >= 0.5) & (liquid >= 0.5 * fluid)
+              & (marked >= 0.5 * liquid))
     if not inside.any():
         return np.nan
     return ys[np.nonzero(inside)[0].max()] - 0.5 * step

@@ -274,8 +274,8 @@ class DropImpact(TwoPhaseApplication):
     def drop_penetration(self, arrays):
         """How far the drop's liquid on the impact axis reaches below the
         undisturbed surface ``film`` (0 at contact): the lowest point on
-        the axis where the liquid's volume fraction and the drop's share
-        of that liquid both exceed 1/2
+        the axis where the liquid's colour, its volume fraction and the
+        drop's share of that liquid all reach 1/2
         (:func:`~pysph_adaptive.metrics.axis_interface_y`).  Drop
         particles are those the drop was made of (by ``uid``); a split
         child or a merged pair's new particle is not one, which near the
