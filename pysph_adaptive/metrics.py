@@ -26,11 +26,11 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 
-def _cubic_spline_2d(q):
-    """Eq. (18) in 2D without the 1/h^2 factor."""
+def _cubic_spline(q, dim):
+    """Eq. (18) without the 1/h^dim factor, in 2D or 3D."""
     w = np.where(q < 1.0, (2.0 - q)**3 - 4.0 * (1.0 - q)**3,
                  np.where(q < 2.0, (2.0 - q)**3, 0.0))
-    return 5.0 / (14.0 * np.pi) * w
+    return w * (5.0 / (14.0 * np.pi) if dim == 2 else 1.0 / (4.0 * np.pi))
 
 
 def colour_function(x, y, m, rho, h, gx, gy, box_x=None):
@@ -60,7 +60,7 @@ def colour_function(x, y, m, rho, h, gx, gy, box_x=None):
     sdm = tree.sparse_distance_matrix(gtree, 2.0 * h.max(),
                                       output_type='coo_matrix')
     q = sdm.data / h[sdm.row]
-    w = _cubic_spline_2d(q) / h[sdm.row]**2
+    w = _cubic_spline(q, 2) / h[sdm.row]**2
     np.add.at(c, sdm.col, vol[sdm.row] * w)
     return c
 
@@ -163,9 +163,7 @@ def colour_grid_3d(pa_like, lo, hi, cell, periodic=(None, None, None),
                                           2.0 * h.max(),
                                           output_type='coo_matrix')
         q = sdm.data / h[sdm.row]
-        w = np.where(q < 1.0, (2.0 - q)**3 - 4.0 * (1.0 - q)**3,
-                     np.where(q < 2.0, (2.0 - q)**3, 0.0))
-        w = w / (4.0 * np.pi * h[sdm.row]**3)
+        w = _cubic_spline(q, 3) / h[sdm.row]**3
         np.add.at(c[k:k + chunk], sdm.col, vol[sdm.row] * w)
     return c.reshape(shape)
 
@@ -176,13 +174,6 @@ def grid(xmin, xmax, ymin, ymax, cell):
     ys = np.arange(ymin + 0.5 * cell, ymax, cell)
     return np.meshgrid(xs, ys)
 
-
-
-def _cubic_spline(q, dim):
-    """Eq. (18) without the 1/h^dim factor, in 2D or 3D."""
-    w = np.where(q < 1.0, (2.0 - q)**3 - 4.0 * (1.0 - q)**3,
-                 np.where(q < 2.0, (2.0 - q)**3, 0.0))
-    return w * (5.0 / (14.0 * np.pi) if dim == 2 else 1.0 / (4.0 * np.pi))
 
 
 def axis_interface_y(r, y, vol, h, phase, dim=2, step_fraction=0.05):

@@ -115,6 +115,10 @@ def test_3d_colour_is_one_inside_across_the_periodic_sides_and_a_shift_is_measur
         pytest.approx(0.2)
 
 
+#: The axis measure resolves to half its sample step (h / 20, h = 1.5 dx).
+SAMPLE = 0.5 * 0.05 * 1.5e-4
+
+
 def _film_and_drop(dx=1e-4, top=30, boundary=15):
     """A lattice: rows below ``boundary`` unmarked liquid, above it drop."""
     X, Y = np.meshgrid((np.arange(-20, 20) + 0.5) * dx,
@@ -129,7 +133,7 @@ def test_axis_interface_at_the_drop_film_boundary():
     dx = 1e-4
     x, y, v, h, ph = _film_and_drop(dx)
     yi = axis_interface_y(np.abs(x), y, v, h, ph)
-    assert abs(yi - 15 * dx) < 0.1 * dx
+    assert abs(yi - 15 * dx) < SAMPLE
 
 
 def test_axis_interface_at_a_free_surface_and_through_a_gas_particle():
@@ -142,13 +146,13 @@ def test_axis_interface_at_a_free_surface_and_through_a_gas_particle():
     gap = (y > 10 * dx) & (y < 15 * dx)
     ph = np.where(gap, 0, ph)
     yi = axis_interface_y(np.abs(x), y, v, h, ph)
-    assert abs(yi - 15 * dx) < 0.15 * dx
+    assert abs(yi - 15 * dx) < SAMPLE
     x, y, v, h, ph = _film_and_drop(dx)
     x = np.r_[x, 0.0]
     y = np.r_[y, 18 * dx]
     v, h, ph = np.r_[v, dx * dx], np.r_[h, 1.5 * dx], np.r_[ph, 0]
     yi = axis_interface_y(np.abs(x), y, v, h, ph)
-    assert abs(yi - 15 * dx) < 0.1 * dx
+    assert abs(yi - 15 * dx) < SAMPLE
     assert np.isnan(axis_interface_y(np.abs(x), y, v, h,
                                      np.where(ph == 2, 1, ph)))
 
@@ -160,4 +164,4 @@ def test_axis_interface_stops_at_a_wall():
     dx = 1e-4
     x, y, v, h, ph = _film_and_drop(dx, boundary=-1)
     yi = axis_interface_y(np.abs(x), y, v, h, ph)
-    assert abs(yi) < 0.1 * dx
+    assert abs(yi) < SAMPLE
