@@ -115,8 +115,8 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
     return [('adaptive', base), ('uniform', base + ['--no-adaptive']),
             ('gas-only shifting', base + ['--shift-phases', 'gas']),
             ('as printed', base + ['--scheme-as-printed']),
-            ('liquid shift 0.3', base + ['--shift-coeff-liquid', '0.3']),
-            ('liquid shift 0.1', base + ['--shift-coeff-liquid', '0.1'])]
+            ('liquid shift 1', base + ['--shift-coeff-liquid', '1']),
+            ('liquid shift 0.3', base + ['--shift-coeff-liquid', '0.3'])]
 
 
 def column_runs(size):

@@ -172,8 +172,10 @@ class Option:
         text = '; '.join(parts)
         if self.kind == 'flag':
             return text + '.'
-        if self.default is None and self.auto:
-            return text + ' (default: %s).' % self.auto
+        if self.auto:
+            # A scene may set a value where the table leaves it unset.
+            return text + ' (default: %%(default)s; unset: %s).' % (
+                self.auto.replace('%', '%%'))
         return text + ' (default %(default)s).'
 
     def add_to(self, group):

@@ -112,14 +112,16 @@ class DropImpact(TwoPhaseApplication):
     diameter = D
     #: Distance between the centres of consecutive drops (Sec. 4.2).
     drop_pitch = 2 * D
-    #: Particle shifting (A = 1, both phases) is on: without it the flat
-    #: film goes unstable before the drop touches it (docs/parameters.md).
-    #: It costs accuracy at the impact: shifting the liquid holds back the
-    #: drop--liquid interface, which should move at half the impact speed;
-    #: with the liquid unshifted (``--shift-phases gas``) the interface
-    #: keeps that speed but the wet film and the pool stop long before
-    #: the paper's end time (docs/validation.md).
+    #: Particle shifting is on: without it the flat film goes unstable
+    #: before the drop touches it (docs/parameters.md).  The gas is
+    #: shifted at A = 1, the liquid at A_l = 0.1: shifting the liquid
+    #: holds back the drop--liquid interface, which should move at half
+    #: the impact speed, and the weaker liquid shifting keeps most of that
+    #: speed while the film and the pool still reach the paper's end time;
+    #: with the liquid unshifted (``--shift-phases gas``) they stop long
+    #: before it (docs/validation.md).
     defaults = dict(c_gas=300.0, adaptive=True, cr_gas=1.2, shift_coeff=1.0,
+                    shift_coeff_liquid=0.1,
                     tf=0.25e-3, level=1, coarsest_level=0, drops=1)
     #: The paper's spacings, 0.025-0.2 mm (Level 3 -> 0, Table 1), to its
     #: end time; the adaptive numbers of the paper's figures are the
