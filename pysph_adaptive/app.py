@@ -24,7 +24,7 @@ from pysph.solver.application import Application
 
 from . import monitors
 from .options import (AS_PRINTED, OPTIONS, SIZES, add_options,  # noqa
-                      check_options, output_times)
+                      check_options, given_on_command_line, output_times)
 from .scene import SceneEffects, default_gas, default_liquid
 from .scheme import YangKongScheme
 
@@ -106,9 +106,10 @@ class TwoPhaseApplication(Application):
                     'paper': self.paper}[o.size]]
         if o.scheme_as_printed:
             presets.append(AS_PRINTED)
+        given = given_on_command_line(self.arg_parse, self.args)
         for preset in presets:
             for key, val in preset.items():
-                if getattr(o, key) == self.arg_parse.get_default(key):
+                if key not in given:
                     setattr(o, key, val)
 
     def consume_user_options(self):

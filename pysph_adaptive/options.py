@@ -213,6 +213,32 @@ class Option:
         return '%s' % (value,)
 
 
+
+def given_on_command_line(parser, args):
+    """The destinations of the options that ``args`` gives explicitly.
+
+    A preset (``--size``, ``--scheme-as-printed``) must not override an
+    option the user gave, even one given at its default value (``--paper
+    --cr-gas 1.2`` where the scene's default is 1.2 and the preset's
+    1.1), so comparing with the default cannot tell: ``args`` is parsed
+    again with every default suppressed, and what is left was given.
+    """
+    import argparse
+    saved = [(action, action.default) for action in parser._actions]
+    saved_defaults = dict(parser._defaults)
+    try:
+        for action in parser._actions:
+            action.default = argparse.SUPPRESS
+        parser._defaults.clear()
+        # argparse's own parse: compyle's parser would also reset its
+        # configuration (OpenMP, precision) from this partial namespace
+        given, _ = argparse.ArgumentParser.parse_known_args(parser, args)
+    finally:
+        for action, default in saved:
+            action.default = default
+        parser._defaults.update(saved_defaults)
+    return set(vars(given))
+
 _O = Option
 #: Every option, in the order of ``--help``.
 OPTIONS = (

@@ -102,3 +102,42 @@ def test_check_accepts_the_edges_of_a_closed_range():
     option('shift_coeff').check(0.0)
     with pytest.raises(ValueError, match=r'--rep-eps .* in \(0, 1\)'):
         option('rep_eps').check(1.0)
+
+
+def _preset_options(cls, *args):
+    """The options a scene runs with for ``args``, presets applied."""
+    app = cls(fname='x')
+    app.args = [str(a) for a in args]
+    app._parse_command_line(force=True)
+    app._process_command_line()
+    return app.options
+
+
+def test_a_preset_sets_what_was_not_given_and_never_what_was():
+    """``--paper`` sets the wet film's preset (C_r 1.1, Level 3, the
+    liquid shifted at A = 1) except where an option is given, even at the
+    scene's default value (``--cr-gas 1.2``, the default, once lost to
+    the preset's 1.1)."""
+    from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
+    quick = _preset_options(DropImpactWet)
+    assert (quick.cr_gas, quick.level, quick.shift_coeff_liquid) == (
+        1.2, 1, 0.1)
+    paper = _preset_options(DropImpactWet, '--paper')
+    assert (paper.cr_gas, paper.level, paper.shift_coeff_liquid) == (
+        1.1, 3, 1.0)
+    given = _preset_options(DropImpactWet, '--paper', '--cr-gas', 1.2,
+                            '--shift-coeff-liquid', 0.1, '--level', 2)
+    assert (given.cr_gas, given.level, given.shift_coeff_liquid) == (
+        1.2, 2, 0.1)
+    assert given.final_time == 2e-3
+    # the 3D film keeps A = 1 on the liquid (unset: the gas's A)
+    from pysph_adaptive.scenes.drop_impact_wet_3d import DropImpactWet3D
+    assert _preset_options(DropImpactWet3D).shift_coeff_liquid is None
+
+
+def test_scheme_as_printed_leaves_given_options_alone():
+    from pysph_adaptive.options import AS_PRINTED
+    from pysph_adaptive.scenes.drop_impact_dry import DropImpactDry
+    key, printed = next(iter(AS_PRINTED.items()))
+    o = _preset_options(DropImpactDry, '--scheme-as-printed')
+    assert getattr(o, key) == printed
