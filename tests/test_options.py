@@ -136,8 +136,14 @@ def test_a_preset_sets_what_was_not_given_and_never_what_was():
 
 
 def test_scheme_as_printed_leaves_given_options_alone():
+    """``--scheme-as-printed`` sets every term it lists, except one given
+    on the command line, even at the scene's default (the dry wall's
+    ``--shift-coeff 1``)."""
     from pysph_adaptive.options import AS_PRINTED
     from pysph_adaptive.scenes.drop_impact_dry import DropImpactDry
-    key, printed = next(iter(AS_PRINTED.items()))
     o = _preset_options(DropImpactDry, '--scheme-as-printed')
-    assert getattr(o, key) == printed
+    assert {k: getattr(o, k) for k in AS_PRINTED} == AS_PRINTED
+    o = _preset_options(DropImpactDry, '--scheme-as-printed',
+                        '--shift-coeff', 1, '--continuity-across', 'lighter')
+    assert (o.shift_coeff, o.continuity_across) == (1.0, 'lighter')
+    assert o.cross_phase_pressure == AS_PRINTED['cross_phase_pressure']

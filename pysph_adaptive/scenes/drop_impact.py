@@ -117,9 +117,11 @@ class DropImpact(TwoPhaseApplication):
     #: shifted at A = 1, the liquid at A_l = 0.1: shifting the liquid
     #: holds back the drop--liquid interface, which should move at half
     #: the impact speed, and the weaker liquid shifting keeps most of that
-    #: speed while the film and the pool still reach the paper's end time;
-    #: with the liquid unshifted (``--shift-phases gas``) they stop long
-    #: before it (docs/validation.md).
+    #: speed while every drop scene still reaches the paper's end time at
+    #: 0.1 mm; with the liquid unshifted (``--shift-phases gas``) they stop
+    #: long before it (docs/validation.md).  Finer (the dry wall at 0.05 mm,
+    #: every scene at 0.025 mm) A_l = 0.1 lets an air particle trapped at
+    #: contact be crushed: ``--shift-coeff-liquid 1`` there.
     defaults = dict(c_gas=300.0, adaptive=True, cr_gas=1.2, shift_coeff=1.0,
                     shift_coeff_liquid=0.1,
                     tf=0.25e-3, level=1, coarsest_level=0, drops=1)
