@@ -787,6 +787,18 @@ class AdaptiveResolution(Tool):
         np.savez(fname, **self.series())
         return fname
 
+    def summary(self, solver):
+        """Write the last record; return ``(dict, text)`` for the run's
+        summary."""
+        if self.records[-1]['step'] != solver.count:
+            self.record(solver.t, solver.count)
+        self.write()
+        text = (', %d splits, %d merges, adaptivity %.1f%% of the stepping '
+                'time' % (self.n_split, self.n_merge, 100.0 * self.share))
+        return dict(splits=self.n_split, merges=self.n_merge,
+                    adaptivity_share=self.share,
+                    adaptivity_times=dict(self.part_times)), text
+
     # -- Tool API ---------------------------------------------------------------
     @property
     def loop_time(self):

@@ -324,17 +324,11 @@ class TwoPhaseApplication(Application):
         summary = dict(t=float(self.solver.t), steps=int(self.solver.count),
                        particles=counts, wall_time=self.wall_time)
         extra = ''
-        tool = self.adaptivity_tool()
-        if tool is not None:
-            if tool.records[-1]['step'] != self.solver.count:
-                tool.record(self.solver.t, self.solver.count)
-            tool.write()
-            extra = (', %d splits, %d merges, adaptivity %.1f%% of the '
-                     'stepping time' % (tool.n_split, tool.n_merge,
-                                         100.0 * tool.share))
-            summary.update(splits=tool.n_split, merges=tool.n_merge,
-                           adaptivity_share=tool.share,
-                           adaptivity_times=dict(tool.part_times))
+        for tool in self.tools:         # adaptivity, lone gas particles
+            if hasattr(tool, 'summary'):
+                part, text = tool.summary(self.solver)
+                summary.update(part)
+                extra += text
         mon = self.stability_monitor()
         if mon is not None:
             summary['monitor_extremes'] = mon.extremes

@@ -56,11 +56,11 @@ N_REF = {1: 6.0, 2: 28.0, 3: 113.0}
 #: paper's form.  Continuity across phases as Eq. (11) (``mass``), the
 #: momentum pressures of Eq. (12) as they are (``signed``), each phase's
 #: wall pressure from its own particles (``per-phase``), no particle
-#: shifting, the merge threshold gamma_m = 0.7 of Sec. 3.2 and merging
-#: at every split/merge pass.
+#: shifting, the merge threshold gamma_m = 0.7 of Sec. 3.2, merging
+#: at every split/merge pass and lone gas particles left in the liquid.
 AS_PRINTED = dict(continuity_across='mass', cross_phase_pressure='signed',
                   wall_pressure='per-phase', shift_coeff=0.0, gamma_m=0.7,
-                  merge_every=1)
+                  merge_every=1, lone_gas_every=0)
 #: Default of ``--mixing-open-angle`` (degrees).
 MIXING_OPEN_ANGLE = 120.0
 
@@ -303,6 +303,11 @@ OPTIONS = (
     _O('shift_coeff_liquid', None, "the liquid's shifting strength, if "
        'shifted', lo=0, none_ok=True, auto='--shift-coeff',
        param='shift_coeff_liquid'),
+    _O('lone_gas_every', 0, 'steps between absorptions of lone gas '
+       'particles (no gas within 2h) into the nearest gas particle',
+       kind='int', lo=0, param='lone_gas_every',
+       note='0 = off, as in the paper; the gas\'s mass and momentum are '
+       'kept (pysph_adaptive/lone_particles.py)'),
     _O('cfl_acoustic', 0.25, 'safety factor of the acoustic time-step '
        'limit', lo=0, hi=1, lo_open=True, param='cfl'),
     _O('cfl_force', 0.25, 'safety factor of the force time-step limit',

@@ -207,6 +207,10 @@ class YangKongScheme(Scheme):
         Merge on every ``merge_every``-th split/merge pass (default 10, see
         :class:`~pysph_adaptive.adaptivity.AdaptiveResolution`; 1 merges at
         every pass, as in the paper).
+    lone_gas_every : int
+        Steps between absorptions of lone gas particles into the nearest
+        gas particle (:mod:`pysph_adaptive.lone_particles`, not in the
+        paper); 0 (default) leaves them, as printed.
     shift_coeff : float
         Particle-shifting strength A >= 0 of
         :class:`~pysph_adaptive.equations.ParticleShift` (not in the
@@ -545,7 +549,8 @@ class YangKongScheme(Scheme):
 
     def get_tools(self, app):
         """Tools the scene needs: adaptive resolution (if a phase adapts),
-        then the Shepard filter (if declared)."""
+        the absorption of lone gas particles (if ``lone_gas_every``), then
+        the Shepard filter (if declared)."""
         tools = []
         if self.effects.adaptive:
             from .adaptivity import AdaptiveResolution, Box
@@ -558,6 +563,13 @@ class YangKongScheme(Scheme):
                 merge_every=self.merge_every,
                 n_reference=getattr(app, 'n_reference', None),
                 initial_refresh=getattr(app, '_restart_data', None) is None))
+        if self.lone_gas_every > 0 and 'gas' in self.effects.phases:
+            from .adaptivity import Box
+            from .lone_particles import LoneParticleAbsorption
+            tools.append(LoneParticleAbsorption(
+                app, ['gas'], self.dim,
+                Box.from_domain(getattr(app, 'domain', None), self.dim),
+                every=self.lone_gas_every))
         if self.effects.shepard_every > 0:
             from .tools import ShepardReinitialisation
             tools.append(ShepardReinitialisation(

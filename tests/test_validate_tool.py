@@ -104,12 +104,15 @@ def test_term_runs_read_each_launcher_s_defaults():
     ``examples/`` (which imports the scene's class) and makes one run per
     term whose printed form is not the default: every term of
     ``--scheme-as-printed``, except shifting in the scenes that do not
-    shift (the cylinder and the 3D column)."""
+    shift (the cylinder and the 3D column) and the absorption of lone gas
+    particles outside the drop scenes."""
     v = load_benchmark('validate')
     every = {'printed ' + key for key in v.AS_PRINTED}
     for scene, (script, _) in sorted(v.SCENES.items()):
         runs = dict(v.term_runs(script, ['--tf', '1']))
         unshifted = scene in ('cylinder', 'column3d')
+        no_lone = scene not in ('wet', 'dry', 'pool')
         assert set(runs) == every - ({'printed shift_coeff'} if unshifted
-                                     else set()), scene
+                                     else set()) - (
+            {'printed lone_gas_every'} if no_lone else set()), scene
         assert runs['printed gamma_m'] == ['--tf', '1', '--gamma-m', '0.7']
