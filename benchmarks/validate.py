@@ -6,6 +6,7 @@ Run::
     python benchmarks/validate.py                      # every scene, quick
     python benchmarks/validate.py --scene dam --size medium
     python benchmarks/validate.py --scene wet --reuse  # re-read earlier runs
+    python benchmarks/validate.py --scene wet --size paper --runs adaptive
 
 Each scene is run (``examples/<scene>.py --openmp``) with its defaults
 ('adaptive'), and where it says so with the uniform finest spacing
@@ -548,7 +549,9 @@ def report(scenes, size, tag=None):
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     p.add_argument('--scene', choices=list(SCENES) + ['all'], default='all')
-    p.add_argument('--size', choices=('quick', 'medium'), default='quick')
+    p.add_argument('--size', choices=('quick', 'medium', 'paper'),
+                   default='quick', help='paper: the drop scenes only (the '
+                   'paper\'s spacings over the short window after contact)')
     p.add_argument('--runs', default=None, help='Comma-separated run labels '
                    'to do (default: all of the scene\'s).')
     p.add_argument('--work-dir', default=os.path.join(ROOT, 'validation_runs'),
@@ -569,6 +572,9 @@ def main(argv=None):
                    'results files\' tables (markdown) and run nothing.')
     o = p.parse_args(argv)
     scenes = list(SCENES) if o.scene == 'all' else [o.scene]
+    if o.size == 'paper' and not set(scenes) <= set(DROP_WINDOWS):
+        p.error('--size paper: the drop scenes only (--scene wet, pool or '
+                'dry), got --scene %s' % o.scene)
     if o.report:
         print(report(scenes, o.size, o.tag))
         return

@@ -160,23 +160,48 @@ def test_drop_to_paper_end_time(run, tmp_path, scene, variant):
     _run_and_check(run, tmp_path, scene, variant, '--tf', final_time)
 
 
+SMALL_DRY_LEVEL2 = ['--openmp', '--no-adaptive', '--level', 2, '--tf',
+                    0.25e-3, '--pfreq', 500, '--monitor-every', 200]
+
+
+def _small_dry():
+    from pysph_adaptive.scenes.drop_impact_dry import DropImpactDry
+    from pysph_adaptive.scenes.drop_impact import D
+    return type('SmallDropImpactDry', (DropImpactDry,),
+                dict(width=8 * D, height=4 * D))(fname='dry')
+
+
 @pytest.mark.slow
 def test_dry_wall_holds_trapped_gas(run, tmp_path):
     """The dry wall's uniform Level 2 run of the benchmark (8 x 4 mm, to
-    0.25 ms; about 4 min on 2 cores).  A gas particle trapped between the
+    0.25 ms; about 1 min on 2 cores).  A gas particle trapped between the
     spreading drop and the wall is squeezed by the liquid.  With the
     per-phase wall pressure the liquid drives it through the four wall
     layers and the monitors stop the run at 0.190 ms (step 5,857, gas at
     302 m/s below the wall; docs/accuracy_cost.md); with the larger of
     each phase's own and both phases' wall pressure, the default, no gas
-    particle gets into the wall and the run ends at 0.25 ms."""
-    from pysph_adaptive.scenes.drop_impact_dry import DropImpactDry
-    from pysph_adaptive.scenes.drop_impact import D
-    cls = type('SmallDropImpactDry', (DropImpactDry,),
-               dict(width=8 * D, height=4 * D))
-    app = run(cls(fname='dry'), tmp_path, '--openmp', '--no-adaptive',
-              '--level', 2, '--tf', 0.25e-3, '--pfreq', 500,
-              '--monitor-every', 200, '--wall-pressure', 'larger')
+    particle gets into the wall.  The air particle left alone in the
+    liquid at contact is absorbed into the gas (the default
+    ``--lone-gas-every 50``) and the run ends at 0.25 ms."""
+    app = run(_small_dry(), tmp_path, *SMALL_DRY_LEVEL2,
+              '--wall-pressure', 'larger')
     assert app.solver.t >= 0.25e-3 * (1 - 1e-9)
+    assert app.summary['lone_absorbed']['gas'] >= 1
     for f in get_files(str(tmp_path), 'dry'):
         assert load(f)['arrays']['gas'].get('y').min() > 0.0, f
+
+
+@pytest.mark.slow
+def test_dry_wall_crushes_a_lone_gas_particle_left_in_the_liquid(
+        run, tmp_path):
+    """The same run with the lone gas particles left in the liquid
+    (``--lone-gas-every 0``, as printed): the liquid around the one under
+    the drop compresses it past the gas density bound, and the monitors
+    stop the run (measured: at 0.128 ms, density error 4.67 > 4.31,
+    commit 6f3cf0e)."""
+    app = _small_dry()
+    with pytest.raises(SystemExit):
+        run(app, tmp_path, *SMALL_DRY_LEVEL2, '--lone-gas-every', 0)
+    assert app.solver.t < 0.2e-3
+    report = json.load(open(str(tmp_path / 'stability_report.json')))
+    assert report['array'] == 'gas' and 'density error' in report['check']

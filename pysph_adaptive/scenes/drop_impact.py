@@ -122,11 +122,11 @@ class DropImpact(TwoPhaseApplication):
     #: long before it (docs/validation.md).  Air trapped under the drop at
     #: contact can leave single gas particles in the liquid, which the
     #: liquid crushed until the run stopped (the dry wall at 0.05 mm,
-    #: every scene at 0.025 mm): every 20 steps such a particle is
+    #: every scene at 0.025 mm): every 50 steps such a particle is
     #: absorbed into the nearest gas particle (``lone_gas_every``,
     #: :mod:`pysph_adaptive.lone_particles`).
     defaults = dict(c_gas=300.0, adaptive=True, cr_gas=1.2, shift_coeff=1.0,
-                    shift_coeff_liquid=0.1, lone_gas_every=20,
+                    shift_coeff_liquid=0.1, lone_gas_every=50,
                     tf=0.25e-3, level=1, coarsest_level=0, drops=1)
     #: The paper's spacings, 0.025-0.2 mm (Level 3 -> 0, Table 1), to its
     #: end time; the adaptive numbers of the paper's figures are the
