@@ -114,8 +114,9 @@ def _preset_options(cls, *args):
 
 
 def test_a_preset_sets_what_was_not_given_and_never_what_was():
-    """``--paper`` sets the wet film's preset (C_r 1.1, Level 3, the
-    liquid shifted at A = 1) except where an option is given, even at the
+    """``--paper`` sets the wet film's preset (C_r 1.1, Level 3; the
+    liquid shifted at the scene's A_l = 0.1) except where an option is
+    given, even at the
     scene's default value (``--cr-gas 1.2``, the default, once lost to
     the preset's 1.1)."""
     from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
@@ -124,11 +125,11 @@ def test_a_preset_sets_what_was_not_given_and_never_what_was():
         1.2, 1, 0.1)
     paper = _preset_options(DropImpactWet, '--paper')
     assert (paper.cr_gas, paper.level, paper.shift_coeff_liquid) == (
-        1.1, 3, 1.0)
+        1.1, 3, 0.1)
     given = _preset_options(DropImpactWet, '--paper', '--cr-gas', 1.2,
-                            '--shift-coeff-liquid', 0.1, '--level', 2)
+                            '--shift-coeff-liquid', 1, '--level', 2)
     assert (given.cr_gas, given.level, given.shift_coeff_liquid) == (
-        1.2, 2, 0.1)
+        1.2, 2, 1.0)
     assert given.final_time == 2e-3
     # the 3D film keeps A = 1 on the liquid (unset: the gas's A)
     from pysph_adaptive.scenes.drop_impact_wet_3d import DropImpactWet3D

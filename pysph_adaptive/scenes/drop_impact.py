@@ -130,13 +130,8 @@ class DropImpact(TwoPhaseApplication):
                     tf=0.25e-3, level=1, coarsest_level=0, drops=1)
     #: The paper's spacings, 0.025-0.2 mm (Level 3 -> 0, Table 1), to its
     #: end time; the adaptive numbers of the paper's figures are the
-    #: scenes' defaults or set by the scenes.  The liquid is shifted at
-    #: A = 1 here: at 0.025 mm an air particle trapped under the drop at
-    #: contact is carried into the film, and with A_l = 0.1 the liquid
-    #: around it compressed it past the density monitor before the end
-    #: time (docs/accuracy_cost.md).
-    paper = dict(level=3, coarsest_level=0, final_time=2e-3,
-                 shift_coeff_liquid=1.0)
+    #: scenes' defaults or set by the scenes.
+    paper = dict(level=3, coarsest_level=0, final_time=2e-3)
     #: Level 1 -> 0 to the paper's end time.
     medium = dict(level=1, coarsest_level=0, final_time=2e-3)
 
