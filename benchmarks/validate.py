@@ -178,6 +178,10 @@ def run_scene(script, args, out_dir, size, reuse):
            '--size', size, '-d', out_dir] + list(args)
     res_file = os.path.join(out_dir, 'results.json')
     t0 = time.perf_counter()
+    if reuse and os.path.isdir(out_dir) and not os.path.exists(res_file):
+        # a run still going (or one that stopped): never delete it
+        print('validate: %s has no results.json, not re-run' % out_dir)
+        return dict(command=shlex.join(cmd[1:]), status=None, failed=True)
     if not (reuse and os.path.exists(res_file)):
         # a fresh directory: files of an earlier run would be read back
         if os.path.isdir(out_dir):
@@ -193,6 +197,11 @@ def run_scene(script, args, out_dir, size, reuse):
         return dict(command=shlex.join(cmd[1:]), status=status, failed=True)
     with open(res_file) as fp:
         res = json.load(fp)
+    info = os.path.join(out_dir, script[:-3] + '.info')
+    if status is None and os.path.exists(info):
+        # a re-read run reports the command it was made with
+        with open(info) as fp:
+            cmd = cmd[:2] + json.load(fp)['args']
     res.update(command=shlex.join(cmd[1:]), status=status,
                wall_time_of_call=wall)
     return res
@@ -567,7 +576,8 @@ def main(argv=None):
                    'and plot (validation_<scene>_<size>[_causes]_<tag>); '
                    'labels in --runs must not hold commas.')
     p.add_argument('--reuse', action='store_true', help='Re-read a run\'s '
-                   'results.json where it exists instead of running it.')
+                   'results.json where it exists instead of running it (a '
+                   'run directory without one is left alone).')
     p.add_argument('--report', action='store_true', help='Print the '
                    'results files\' tables (markdown) and run nothing.')
     o = p.parse_args(argv)

@@ -116,3 +116,23 @@ def test_term_runs_read_each_launcher_s_defaults():
                                      else set()) - (
             {'printed lone_gas_every'} if no_lone else set()), scene
         assert runs['printed gamma_m'] == ['--tf', '1', '--gamma-m', '0.7']
+
+
+def test_reuse_leaves_a_run_without_results_alone(tmp_path):
+    """``--reuse`` on a run directory with no ``results.json`` (a run
+    still writing it, or one that stopped) neither deletes nor re-runs
+    it; a finished run reports the command it was made with."""
+    v = load_benchmark('validate')
+    out = tmp_path / 'run'
+    out.mkdir()
+    (out / 'keep.hdf5').write_text('')
+    res = v.run_scene('drop_impact_wet.py', ['--tf', '1'], str(out),
+                      'quick', reuse=True)
+    assert res['failed'] and (out / 'keep.hdf5').exists()
+    (out / 'results.json').write_text('{"t": [0.0]}')
+    (out / 'drop_impact_wet.info').write_text(
+        '{"args": ["--tf", "0.5", "--no-adaptive"]}')
+    res = v.run_scene('drop_impact_wet.py', ['--tf', '1'], str(out),
+                      'quick', reuse=True)
+    assert res['command'].endswith('drop_impact_wet.py --tf 0.5 '
+                                   '--no-adaptive')
