@@ -465,7 +465,8 @@ def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn,
             m0, m1 = first[ph].get('m').sum(), last[ph].get('m').sum()
             rec['mass_drift_' + ph] = float((m1 - m0) / m0)
             rec['n_final_' + ph] = int(last[ph].get_number_of_particles())
-    lone = next((t for t in app.tools if hasattr(t, 'n_absorbed')), None)
+    from .lone_particles import LoneParticleAbsorption
+    lone = app._tool(LoneParticleAbsorption)
     if lone is not None:
         part, _ = lone.summary(app.solver)
         rec.update(part, lone_share=float(lone.tool_time / wall
