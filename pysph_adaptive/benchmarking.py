@@ -24,6 +24,7 @@ import time
 
 import numpy as np
 from pysph.solver.tools import Tool
+from .lone_particles import LoneParticleAbsorption
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -465,7 +466,6 @@ def _run_one(scene, label, args, out, openmp, pfreq, turns, steps_per_turn,
             m0, m1 = first[ph].get('m').sum(), last[ph].get('m').sum()
             rec['mass_drift_' + ph] = float((m1 - m0) / m0)
             rec['n_final_' + ph] = int(last[ph].get_number_of_particles())
-    from .lone_particles import LoneParticleAbsorption
     lone = app._tool(LoneParticleAbsorption)
     if lone is not None:
         part, _ = lone.summary(app.solver)
