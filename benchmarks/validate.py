@@ -124,6 +124,39 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             ('gas C_r 1.05', base + ['--cr-gas', '1.05'])]
 
 
+#: ``--phases``: the drop scenes' adaptive and uniform runs with the impact
+#: axis moved by these fractions of the finest spacing along the periodic
+#: x (``--lattice-phase``): the same impact on other arrangements of the
+#: particles, so the measure's scatter over them is its discretisation
+#: scatter, against which the adaptive-uniform difference is held.
+LATTICE_PHASES = (0.25, 0.5, 0.75)
+
+
+def phase_runs(base_runs):
+    runs = dict(base_runs)
+    return [('%s phase %g' % (label, f), runs[label] + [
+        '--lattice-phase', '%g' % f]) for label in ('adaptive', 'uniform')
+        for f in LATTICE_PHASES]
+
+
+def phase_ensemble(result):
+    """Mean, least and largest error of the adaptive and the uniform runs
+    over the lattice phases (phase 0 is the plain run), for the drop
+    scenes' two-sided measure."""
+    out = {}
+    for base in ('adaptive', 'uniform'):
+        labels = [base] + ['%s phase %g' % (base, f) for f in LATTICE_PHASES]
+        errs = [result['runs'].get(k, {}).get('error_mean_mm')
+                for k in labels]
+        if any(e is None for e in errs):
+            continue
+        out[base] = dict(phases=[0.0] + list(LATTICE_PHASES),
+                         error_mean_mm=errs, mean=float(np.mean(errs)),
+                         min=float(np.min(errs)), max=float(np.max(errs)),
+                         std=float(np.std(errs, ddof=1)))
+    return out
+
+
 def column_runs(size):
     times = ','.join('%.3g' % t for t in np.arange(0.01, 0.1601, 0.01))
     base = ['--tf', '0.16', '--output-at-times', times]
@@ -553,6 +586,16 @@ def report(scenes, size, tag=None):
                 row += [f(r.get(key)) for key, f in cells]
                 row.append(_fmt(res['wall_times'].get(label), '%.0f'))
                 lines.append('| %s |' % ' | '.join(row))
+        ens = res.get('phase_ensemble')
+        if ens:
+            lines += ['', '| over %d lattice phases | mean error (mm) | least '
+                      '| largest | standard deviation |' % len(
+                          next(iter(ens.values()))['phases']),
+                      '|---|---|---|---|---|']
+            for base, e in ens.items():
+                lines.append('| %s | %s | %s | %s | %s |' % (
+                    base, _fmt(e['mean']), _fmt(e['min']), _fmt(e['max']),
+                    _fmt(e['std'])))
         # where the runs wrote their output is this machine's business
         command = re.sub(r' --work-dir(=| )\S+', '', res['command'])
         lines += ['', 'Reproduce: `%s`' % command]
@@ -572,6 +615,10 @@ def main(argv=None):
     p.add_argument('--terms', action='store_true', help='Also one run per '
                    'term of --scheme-as-printed, that term alone switched to '
                    'the paper\'s form (labels "printed <term>").')
+    p.add_argument('--phases', action='store_true', help='Drop scenes '
+                   'only: also the adaptive and uniform runs at the lattice '
+                   'phases LATTICE_PHASES (labels "adaptive phase 0.25", '
+                   '...), and their errors\' mean and spread.')
     p.add_argument('--causes', action='store_true', help='The dam break '
                    'only: runs with one suspected cause of the front\'s lag '
                    'removed at a time (DAM_CAUSE_RUNS), written to '
@@ -602,6 +649,10 @@ def main(argv=None):
             todo = list(DAM_CAUSE_RUNS)
         if o.terms:
             todo += term_runs(script, dict(todo)['adaptive'])
+        if o.phases:
+            if scene not in DROP_WINDOWS:
+                continue
+            todo += phase_runs(todo)
         for label, args in todo:
             if o.runs and label not in o.runs.split(','):
                 continue
@@ -609,6 +660,8 @@ def main(argv=None):
                 scene, o.size, label.replace(' ', '_')))
             runs[label] = run_scene(script, args, out_dir, o.size, o.reuse)
         result = compare(scene, runs)
+        if o.phases and scene in ('wet', 'pool'):
+            result['phase_ensemble'] = phase_ensemble(result)
         for label, res in runs.items():
             result['runs'][label]['status'] = res.get('status')
             result['runs'][label]['last_output_t'] = (

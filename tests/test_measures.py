@@ -109,3 +109,34 @@ def test_crown_just_after_the_impact_is_not_the_drop():
     arrays = {'liquid': get_particle_array(name='liquid', x=x, y=y)}
     height, width = app.crown(arrays)
     assert abs(width - 2.4e-3) < 1e-12
+
+
+def _prepared_wet(tmp_path, *args):
+    app = DropImpactWet(fname='wet')
+    app.options = app.arg_parse.parse_args(['-d', str(tmp_path), '-q',
+                                            '--no-adaptive'] + list(args))
+    app.output_dir = str(tmp_path)
+    app.consume_user_options()
+    return app
+
+
+def test_lattice_phase_moves_the_drop_not_the_lattice(tmp_path):
+    """``--lattice-phase 0.5`` centres the drop half a spacing along x from
+    its plain position on the same lattice: the particles lie on the plain
+    run's lattice, the drop is made of other ones, and the axis the
+    measures use is the drop's centre."""
+    plain = _prepared_wet(tmp_path / 'a')
+    moved = _prepared_wet(tmp_path / 'b', '--lattice-phase', '0.5')
+    assert abs(moved.axis_x - plain.axis_x - 0.5 * plain.dx) < 1e-15
+    liq = [{pa.name: pa for pa in app.create_particles()}['liquid']
+           for app in (plain, moved)]
+    for app, pa in zip((plain, moved), liq):
+        # the drop is symmetric about its axis on both arrangements
+        drop = np.isin(pa.get('uid'), app.drop_uids)
+        assert abs(pa.get('x')[drop].mean() - app.axis_x) < 1e-6 * app.dx
+    for pa in liq:   # one lattice: every x is a cell centre
+        k = pa.get('x') / plain.dx - 0.5
+        assert np.allclose(k, np.round(k), atol=1e-6)
+    xs = [set(np.round(pa.get('x')[np.isin(pa.get('uid'), app.drop_uids)]
+                       / plain.dx, 6)) for app, pa in zip((plain, moved), liq)]
+    assert xs[0] != xs[1]

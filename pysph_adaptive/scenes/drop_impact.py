@@ -30,11 +30,14 @@ WALL_LAYERS = 4     # solid layers of the finest spacing below the fluid
 
 def liquid_region(pts, film, centres, diameter):
     """True for points (n, 2) below ``film`` or inside a drop of
-    ``diameter`` centred at one of ``centres``."""
+    ``diameter`` centred at one of ``centres``.  A lattice point on the
+    drop's circle is outside it on every side alike (the radius is taken a
+    part in 1e9 short, so rounding cannot decide): with the centre on a
+    lattice point (``--lattice-phase 0.5``) the drop stays symmetric."""
     inside = pts[:, 1] < film
+    r2 = (0.5 * diameter * (1.0 - 1e-9))**2
     for xc, yc in centres:
-        inside |= ((pts[:, 0] - xc)**2 + (pts[:, 1] - yc)**2
-                   < (0.5 * diameter)**2)
+        inside |= (pts[:, 0] - xc)**2 + (pts[:, 1] - yc)**2 < r2
     return inside
 
 
@@ -158,6 +161,13 @@ class DropImpact(TwoPhaseApplication):
                            '(default %%(default)s).' % (self.drop_pitch / D))
         group.add_argument('--no-gas', action='store_true', dest='no_gas',
                            help='Liquid only (no ambient gas).')
+        group.add_argument('--lattice-phase', type=float, default=0.0,
+                           dest='lattice_phase',
+                           help='Offset of the impact axis from its '
+                           'lattice position, in finest spacings along x, '
+                           'in [0, 1): the same impact on another '
+                           'arrangement of particles (2D; default '
+                           '%(default)s).')
 
     def consume_scene_options(self):
         o = self.options
@@ -184,12 +194,25 @@ class DropImpact(TwoPhaseApplication):
                              ' got %r' % o.U0)
         if o.drops not in (1, 2, 3):
             raise ValueError('drops must be 1, 2 or 3, got %r' % o.drops)
+        if not 0.0 <= o.lattice_phase < 1.0:
+            raise ValueError('lattice-phase must be in [0, 1) finest '
+                             'spacings, got %r' % o.lattice_phase)
+
+    @property
+    def axis_x(self):
+        """x of the impact axis: half the width, moved along the periodic
+        x by ``--lattice-phase`` finest spacings.  The lattices stay where
+        they are, so the drop's particles sit differently about its centre:
+        a measure's scatter over phases is its discretisation scatter."""
+        phase = getattr(getattr(self, 'options', None), 'lattice_phase',
+                        0.0) or 0.0
+        return 0.5 * self.width + phase * self.dx
 
     # -- geometry -------------------------------------------------------
     def drop_centres(self):
         """Centres (x, y) of the drops, lowest first."""
         y0 = self.film + self.gap + 0.5 * self.diameter
-        return [(0.5 * self.width, y0 + k * self.drop_pitch)
+        return [(self.axis_x, y0 + k * self.drop_pitch)
                 for k in range(self.options.drops)]
 
     def in_drop(self, pts):
@@ -275,8 +298,8 @@ class DropImpact(TwoPhaseApplication):
 
     # -- measured quantities -------------------------------------------
     def axis_distance(self, x, z):
-        """Distance from the impact axis (x = half the width; 2D)."""
-        return np.abs(x - 0.5 * self.width)
+        """Distance from the impact axis (``axis_x``; 2D)."""
+        return np.abs(x - self.axis_x)
 
     def drop_penetration(self, arrays):
         """How far the drop's liquid on the impact axis reaches below the
@@ -335,7 +358,7 @@ class DropImpact(TwoPhaseApplication):
         """
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')
-        xc = 0.5 * self.width
+        xc = self.axis_x
         top_row = self.film - 0.5 * self.dx
         out = np.abs(x - xc) > 0.5 * self.diameter + 2 * self.dx
         height = (y[out].max() - top_row) if out.any() else np.nan

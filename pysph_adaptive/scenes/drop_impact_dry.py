@@ -40,7 +40,7 @@ class DropImpactDry(DropImpact):
         liq = arrays['liquid']
         x, y = liq.get('x'), liq.get('y')
         wet = y < 2 * self.dx
-        xc = 0.5 * self.width
+        xc = self.axis_x
         radius = np.abs(x[wet] - xc).max() if wet.any() else np.nan
         return {'spread_radius_mm': radius * 1e3}
 

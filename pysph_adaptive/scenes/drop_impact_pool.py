@@ -38,7 +38,7 @@ class DropImpactPool(DropImpact):
                'drop_penetration_mm': self.drop_penetration(arrays) * 1e3}
         if 'gas' in arrays:
             gas = arrays['gas']
-            near = np.abs(gas.get('x') - 0.5 * self.width) < self.diameter
+            near = np.abs(gas.get('x') - self.axis_x) < self.diameter
             depth = (self.film - gas.get('y')[near].min()) if near.any() \
                 else np.nan
             res['cavity_depth_mm'] = max(depth, 0.0) * 1e3

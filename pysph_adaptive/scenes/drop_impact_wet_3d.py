@@ -51,6 +51,9 @@ class DropImpactWet3D(DropImpactWet):
         if self.options.drops != 1:
             raise ValueError('drops must be 1 in 3D, got %r'
                              % self.options.drops)
+        if self.options.lattice_phase != 0.0:
+            raise ValueError('lattice-phase must be 0 in 3D, got %r'
+                             % self.options.lattice_phase)
 
     # -- geometry -------------------------------------------------------
     def drop_centres(self):
