@@ -140,20 +140,22 @@ def phase_runs(base_runs):
 
 
 def phase_ensemble(result):
-    """Mean, least and largest error of the adaptive and the uniform runs
-    over the lattice phases (phase 0 is the plain run), for the drop
-    scenes' two-sided measure."""
+    """Mean, least and largest value of the measure (the wet film's and
+    the pool's mean error, the dry wall's tip-to-Wagner ratio) of the
+    adaptive and the uniform runs over the lattice phases (phase 0 is the
+    plain run)."""
+    key = 'ratio_to_wagner_mean' if result.get('one_sided') \
+        else 'error_mean_mm'
     out = {}
     for base in ('adaptive', 'uniform'):
         labels = [base] + ['%s phase %g' % (base, f) for f in LATTICE_PHASES]
-        errs = [result['runs'].get(k, {}).get('error_mean_mm')
-                for k in labels]
-        if any(e is None for e in errs):
+        vals = [result['runs'].get(k, {}).get(key) for k in labels]
+        if any(v is None for v in vals):
             continue
-        out[base] = dict(phases=[0.0] + list(LATTICE_PHASES),
-                         error_mean_mm=errs, mean=float(np.mean(errs)),
-                         min=float(np.min(errs)), max=float(np.max(errs)),
-                         std=float(np.std(errs, ddof=1)))
+        out[base] = dict(phases=[0.0] + list(LATTICE_PHASES), quantity=key,
+                         values=vals, mean=float(np.mean(vals)),
+                         min=float(np.min(vals)), max=float(np.max(vals)),
+                         std=float(np.std(vals, ddof=1)))
     return out
 
 
@@ -206,6 +208,12 @@ def commit():
     from pysph_adaptive.benchmarking import provenance
     prov = provenance()
     return dict(commit=prov['commit'], dirty=prov['dirty'])
+
+
+def portable(command):
+    """A run's command with the repository's own path taken out (the
+    work directory under it becomes relative)."""
+    return command.replace(ROOT + os.sep, '')
 
 
 def run_scene(script, args, out_dir, size, reuse):
@@ -588,9 +596,12 @@ def report(scenes, size, tag=None):
                 lines.append('| %s |' % ' | '.join(row))
         ens = res.get('phase_ensemble')
         if ens:
-            lines += ['', '| over %d lattice phases | mean error (mm) | least '
-                      '| largest | standard deviation |' % len(
-                          next(iter(ens.values()))['phases']),
+            first = next(iter(ens.values()))
+            lines += ['', '| over %d lattice phases | mean %s | least '
+                      '| largest | standard deviation |' % (
+                          len(first['phases']),
+                          'tip / Wagner' if first['quantity'].startswith(
+                              'ratio') else 'error (mm)'),
                       '|---|---|---|---|---|']
             for base, e in ens.items():
                 lines.append('| %s | %s | %s | %s | %s |' % (
@@ -660,7 +671,7 @@ def main(argv=None):
                 scene, o.size, label.replace(' ', '_')))
             runs[label] = run_scene(script, args, out_dir, o.size, o.reuse)
         result = compare(scene, runs)
-        if o.phases and scene in ('wet', 'pool'):
+        if o.phases:
             result['phase_ensemble'] = phase_ensemble(result)
         for label, res in runs.items():
             result['runs'][label]['status'] = res.get('status')
@@ -669,7 +680,8 @@ def main(argv=None):
         result.update(scene=scene, size=o.size, command=shlex.join(
             ['python', 'benchmarks/validate.py'] + (argv if argv is not None
                                                      else sys.argv[1:])),
-            runs_commands={k: v['command'] for k, v in runs.items()},
+            runs_commands={k: portable(v['command'])
+                           for k, v in runs.items()},
             wall_times={k: (v.get('summary') or {}).get('wall_time')
                         for k, v in runs.items()},
             end_times={k: (v.get('summary') or {}).get('t')

@@ -388,3 +388,28 @@ def test_peer_dam_break_larger_step_takes_fewer_steps(tmp_path):
     assert fast['t_reached'] == pytest.approx(base['t_reached'])
     assert fast['steps'] / base['steps'] == pytest.approx(0.25 / 0.4,
                                                           rel=0.05)
+
+
+def test_multirate_bound_bins_and_bounds():
+    """multirate_bound.py: one step limit everywhere bounds nothing (1.0);
+    limits rising 8x across a row of particles give bins that the limiter
+    keeps within one of every neighbour's, and a bound above 1 that no
+    bin's share can exceed (each pair at least at the coarsest rate)."""
+    mb = load_benchmark('multirate_bound')
+    x = np.arange(40) * 1.0
+    pts = np.column_stack([x, np.zeros(40)])
+    h = np.full(40, 0.75)            # neighbours: the next and the one after
+    same = mb.bound(pts, h, np.ones(40), max_bin=3)
+    assert same['pair_bound'] == 1.0 and same['query_bound'] == 1.0
+    assert same['bin_sizes'] == [40, 0, 0, 0]
+    dt = np.where(x < 20, 1.0, 8.0)
+    pairs = mb.neighbour_pairs(pts, h)
+    b, fluid = mb.bins(dt, pairs, max_bin=3)
+    assert fluid.all() and b[:20].max() == 0 and b[-1] == 3
+    assert np.abs(b[pairs[:, 0]] - b[pairs[:, 1]]).max() <= 1
+    res = mb.bound(pts, h, dt, max_bin=3)
+    assert 1.0 < res['pair_bound'] < 8.0
+    # a wall particle (infinite limit) does not step and sets no bin
+    dt_wall = np.r_[np.ones(39), np.inf]
+    res = mb.bound(pts, h, dt_wall, max_bin=3)
+    assert res['fluid_particles'] == 39 and res['pair_bound'] == 1.0

@@ -136,3 +136,26 @@ def test_reuse_leaves_a_run_without_results_alone(tmp_path):
                       'quick', reuse=True)
     assert res['command'].endswith('drop_impact_wet.py --tf 0.5 '
                                    '--no-adaptive')
+
+
+def test_phase_runs_and_their_ensemble():
+    """--phases: each of the adaptive and uniform runs again at every
+    lattice phase, and the ensemble's mean and spread of the measure."""
+    v = _validate()
+    base = [('adaptive', ['--tf', '1']), ('uniform', ['--tf', '1',
+                                                      '--no-adaptive'])]
+    runs = dict(v.phase_runs(base))
+    assert len(runs) == 2 * len(v.LATTICE_PHASES)
+    assert runs['uniform phase 0.5'] == ['--tf', '1', '--no-adaptive',
+                                         '--lattice-phase', '0.5']
+    t = 1e-4 + np.linspace(1e-6, 1e-4, 20)
+    exact = 0.5 * 5.0 * (t - 1e-4) * 1e3
+    series = {label: _res(t, {'level': 1}, drop_penetration_mm=exact + off)
+              for label, off in [('adaptive', 0.01), ('uniform', 0.02)] + [
+                  (k, 0.03 if k.startswith('adaptive') else 0.02)
+                  for k in runs]}
+    ens = v.phase_ensemble(v.compare_drop(series, 'pool'))
+    a, u = ens['adaptive'], ens['uniform']
+    assert abs(a['mean'] - 0.025) < 1e-12 and abs(a['min'] - 0.01) < 1e-12
+    assert abs(u['mean'] - 0.02) < 1e-12 and u['std'] < 1e-12
+    assert len(a['values']) == 1 + len(v.LATTICE_PHASES)
