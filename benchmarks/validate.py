@@ -121,6 +121,7 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             # the gas finer about the interface: is the adaptive run's
             # lag behind the uniform one the coarser gas?
             ('gas band K 6', base + ['--band-k', '6']),
+            ('gas band K 12', base + ['--band-k', '12']),
             ('gas C_r 1.05', base + ['--cr-gas', '1.05'])]
 
 
