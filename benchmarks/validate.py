@@ -628,9 +628,10 @@ def main(argv=None):
                    'term of --scheme-as-printed, that term alone switched to '
                    'the paper\'s form (labels "printed <term>").')
     p.add_argument('--phases', action='store_true', help='Drop scenes '
-                   'only: also the adaptive and uniform runs at the lattice '
-                   'phases LATTICE_PHASES (labels "adaptive phase 0.25", '
-                   '...), and their errors\' mean and spread.')
+                   'only: the adaptive and uniform runs, and each again at '
+                   'the lattice phases LATTICE_PHASES (labels "adaptive '
+                   'phase 0.25", ...), with the measure\'s mean and spread '
+                   'over them (with --runs: those runs and the phases).')
     p.add_argument('--causes', action='store_true', help='The dam break '
                    'only: runs with one suspected cause of the front\'s lag '
                    'removed at a time (DAM_CAUSE_RUNS), written to '
@@ -664,7 +665,8 @@ def main(argv=None):
         if o.phases:
             if scene not in DROP_WINDOWS:
                 continue
-            todo += phase_runs(todo)
+            base = [r for r in todo if r[0] in ('adaptive', 'uniform')]
+            todo = (todo if o.runs else base) + phase_runs(todo)
         for label, args in todo:
             if o.runs and label not in o.runs.split(','):
                 continue
