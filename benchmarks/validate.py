@@ -122,6 +122,11 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             # lag behind the uniform one the coarser gas?
             ('gas band K 6', base + ['--band-k', '6']),
             ('gas band K 12', base + ['--band-k', '12']),
+            # the adaptive machinery with every particle at the finest
+            # spacing, and the adaptive start without splits or merges
+            ('gas all fine', base + ['--coarsest-level', str(
+                {'quick': 1, 'medium': 1, 'paper': 3}[size])]),
+            ('no adaptation', base + ['--adapt-every', '1000000'])
             ('gas C_r 1.05', base + ['--cr-gas', '1.05'])]
 
 
