@@ -126,7 +126,7 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             # spacing, and the adaptive start without splits or merges
             ('gas all fine', base + ['--coarsest-level', str(
                 {'quick': 1, 'medium': 1, 'paper': 3}[size])]),
-            ('no adaptation', base + ['--adapt-every', '1000000'])
+            ('no adaptation', base + ['--adapt-every', '1000000']),
             ('gas C_r 1.05', base + ['--cr-gas', '1.05'])]
 
 
