@@ -714,6 +714,10 @@ def main(argv=None):
                     or k.startswith('speed_rebound') or k == 't_end']
             print('  %-11s' % label, ', '.join('%s=%s' % (k, r[k])
                                                for k in keys))
+        for base, e in result.get('phase_ensemble', {}).items():
+            print('  %s over %d lattice phases: %s mean %.4g, %.4g-%.4g, '
+                  'std %.2g' % (base, len(e['phases']), e['quantity'],
+                                e['mean'], e['min'], e['max'], e['std']))
 
 
 if __name__ == '__main__':
