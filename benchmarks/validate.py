@@ -654,6 +654,9 @@ def main(argv=None):
     if o.size == 'paper' and not set(scenes) <= set(DROP_WINDOWS):
         p.error('--size paper: the drop scenes only (--scene wet, pool or '
                 'dry), got --scene %s' % o.scene)
+    if o.phases and o.scene != 'all' and o.scene not in DROP_WINDOWS:
+        p.error('--phases: the drop scenes only (--scene wet, pool or dry), '
+                'got --scene %s' % o.scene)
     if o.report:
         print(report(scenes, o.size, o.tag))
         return

@@ -1,6 +1,7 @@
 """benchmarks/validate.py's comparisons on synthetic series whose errors
 are known (the scene runs themselves are tests/test_validation.py, slow)."""
 import numpy as np
+import pytest
 
 from conftest import load_benchmark
 
@@ -159,3 +160,10 @@ def test_phase_runs_and_their_ensemble():
     assert abs(a['mean'] - 0.025) < 1e-12 and abs(a['min'] - 0.01) < 1e-12
     assert abs(u['mean'] - 0.02) < 1e-12 and u['std'] < 1e-12
     assert len(a['values']) == 1 + len(v.LATTICE_PHASES)
+
+
+def test_phases_refuse_a_scene_without_a_lattice_phase(capsys):
+    v = _validate()
+    with pytest.raises(SystemExit):
+        v.main(['--scene', 'dam', '--phases'])
+    assert '--phases: the drop scenes only' in capsys.readouterr().err
