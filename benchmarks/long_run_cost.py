@@ -350,8 +350,10 @@ def main(argv=None):
         logged=logged_wall_time(opts.run_dir))
     os.makedirs(opts.results, exist_ok=True)
     fname = os.path.join(opts.results, 'long_run_cost_%s.json' % opts.tag)
-    write_results(fname, result, ['benchmarks/long_run_cost.py'] +
-                  list(argv if argv is not None else sys.argv[1:]))
+    # the run's directory is this machine's business: recorded as RUN_DIR
+    write_results(fname, result, ['benchmarks/long_run_cost.py'] + [
+        'RUN_DIR' if a == opts.run_dir else a
+        for a in (argv if argv is not None else sys.argv[1:])])
     print('%-22s %10s %12s %14s' % ('timed', 'iteration', 'particles',
                                     'wall/step (s)'))
     for s in refs[:1] + samples + refs[1:]:

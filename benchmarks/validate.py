@@ -688,9 +688,9 @@ def main(argv=None):
             result['runs'][label]['status'] = res.get('status')
             result['runs'][label]['last_output_t'] = (
                 res['t'][-1] if res.get('t') else None)
-        result.update(scene=scene, size=o.size, command=shlex.join(
+        result.update(scene=scene, size=o.size, command=portable(shlex.join(
             ['python', 'benchmarks/validate.py'] + (argv if argv is not None
-                                                     else sys.argv[1:])),
+                                                     else sys.argv[1:]))),
             runs_commands={k: portable(v['command'])
                            for k, v in runs.items()},
             wall_times={k: (v.get('summary') or {}).get('wall_time')
