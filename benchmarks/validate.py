@@ -216,9 +216,13 @@ def commit():
     return dict(commit=prov['commit'], dirty=prov['dirty'])
 
 
-def portable(command):
-    """A run's command with the repository's own path taken out (the
-    work directory under it becomes relative)."""
+def portable(command, work_dir=None):
+    """A command with the repository's own path taken out (a work
+    directory under it becomes relative) and any other ``work_dir``
+    written ``WORK_DIR``: where the runs went is this machine's business."""
+    if work_dir and not os.path.abspath(work_dir).startswith(ROOT + os.sep):
+        command = command.replace(os.path.abspath(work_dir), 'WORK_DIR')
+        command = command.replace(work_dir, 'WORK_DIR')
     return command.replace(ROOT + os.sep, '')
 
 
@@ -690,8 +694,9 @@ def main(argv=None):
                 res['t'][-1] if res.get('t') else None)
         result.update(scene=scene, size=o.size, command=portable(shlex.join(
             ['python', 'benchmarks/validate.py'] + (argv if argv is not None
-                                                     else sys.argv[1:]))),
-            runs_commands={k: portable(v['command'])
+                                                     else sys.argv[1:])),
+            o.work_dir),
+            runs_commands={k: portable(v['command'], o.work_dir)
                            for k, v in runs.items()},
             wall_times={k: (v.get('summary') or {}).get('wall_time')
                         for k, v in runs.items()},

@@ -167,3 +167,12 @@ def test_phases_refuse_a_scene_without_a_lattice_phase(capsys):
     with pytest.raises(SystemExit):
         v.main(['--scene', 'dam', '--phases'])
     assert '--phases: the drop scenes only' in capsys.readouterr().err
+
+
+def test_recorded_commands_hold_no_machine_path(tmp_path):
+    v = _validate()
+    inside = v.portable('x -d %s/validation_runs/wet_quick_adaptive' % v.ROOT)
+    assert inside == 'x -d validation_runs/wet_quick_adaptive'
+    outside = v.portable('x -d %s/wet_quick_adaptive --work-dir %s'
+                         % (tmp_path, tmp_path), str(tmp_path))
+    assert outside == 'x -d WORK_DIR/wet_quick_adaptive --work-dir WORK_DIR'
