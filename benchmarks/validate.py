@@ -138,24 +138,26 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
 LATTICE_PHASES = (0.25, 0.5, 0.75)
 
 
-def phase_runs(base_runs):
+def phase_runs(base_runs, labels=('adaptive', 'uniform')):
+    """Each of ``labels`` (runs of ``base_runs``) again at every lattice
+    phase, labelled ``"<label> phase <f>"``."""
     runs = dict(base_runs)
     return [('%s phase %g' % (label, f), runs[label] + [
-        '--lattice-phase', '%g' % f]) for label in ('adaptive', 'uniform')
+        '--lattice-phase', '%g' % f]) for label in labels
         for f in LATTICE_PHASES]
 
 
-def phase_ensemble(result):
+def phase_ensemble(result, labels=('adaptive', 'uniform')):
     """Mean, least and largest value of the measure (the wet film's and
     the pool's mean error, the dry wall's tip-to-Wagner ratio) of the
-    adaptive and the uniform runs over the lattice phases (phase 0 is the
-    plain run)."""
+    runs ``labels`` (the adaptive and the uniform one) over the lattice
+    phases (phase 0 is the plain run)."""
     key = 'ratio_to_wagner_mean' if result.get('one_sided') \
         else 'error_mean_mm'
     out = {}
-    for base in ('adaptive', 'uniform'):
-        labels = [base] + ['%s phase %g' % (base, f) for f in LATTICE_PHASES]
-        vals = [result['runs'].get(k, {}).get(key) for k in labels]
+    for base in labels:
+        names = [base] + ['%s phase %g' % (base, f) for f in LATTICE_PHASES]
+        vals = [result['runs'].get(k, {}).get(key) for k in names]
         if any(v is None for v in vals):
             continue
         out[base] = dict(phases=[0.0] + list(LATTICE_PHASES), quantity=key,
@@ -640,7 +642,8 @@ def main(argv=None):
                    'only: the adaptive and uniform runs, and each again at '
                    'the lattice phases LATTICE_PHASES (labels "adaptive '
                    'phase 0.25", ...), with the measure\'s mean and spread '
-                   'over them (with --runs: those runs and the phases).')
+                   'over them (with --runs: those runs and their phases, or '
+                   'only the phases named there).')
     p.add_argument('--causes', action='store_true', help='The dam break '
                    'only: runs with one suspected cause of the front\'s lag '
                    'removed at a time (DAM_CAUSE_RUNS), written to '
@@ -677,17 +680,24 @@ def main(argv=None):
         if o.phases:
             if scene not in DROP_WINDOWS:
                 continue
+            # the phases of the runs asked for (default: adaptive, uniform)
+            bases = [r[0] for r in todo if r[0] in o.runs.split(',')] \
+                if o.runs else ['adaptive', 'uniform']
             base = [r for r in todo if r[0] in ('adaptive', 'uniform')]
-            todo = (todo if o.runs else base) + phase_runs(todo)
+            todo = (todo if o.runs else base) + phase_runs(todo, bases)
+        wanted = o.runs.split(',') if o.runs else None
+        if o.phases and wanted and not any(' phase ' in k for k in wanted):
+            # the phases of every run asked for, unless some are named
+            wanted += [k for k, _ in phase_runs(todo, bases)]
         for label, args in todo:
-            if o.runs and label not in o.runs.split(','):
+            if wanted and label not in wanted:
                 continue
             out_dir = os.path.join(o.work_dir, '%s_%s_%s' % (
                 scene, o.size, label.replace(' ', '_')))
             runs[label] = run_scene(script, args, out_dir, o.size, o.reuse)
         result = compare(scene, runs)
         if o.phases:
-            result['phase_ensemble'] = phase_ensemble(result)
+            result['phase_ensemble'] = phase_ensemble(result, bases)
         for label, res in runs.items():
             result['runs'][label]['status'] = res.get('status')
             result['runs'][label]['last_output_t'] = (

@@ -1,5 +1,7 @@
 """benchmarks/validate.py's comparisons on synthetic series whose errors
 are known (the scene runs themselves are tests/test_validation.py, slow)."""
+import os
+
 import numpy as np
 import pytest
 
@@ -176,3 +178,26 @@ def test_recorded_commands_hold_no_machine_path(tmp_path):
     outside = v.portable('x -d %s/wet_quick_adaptive --work-dir %s'
                          % (tmp_path, tmp_path), str(tmp_path))
     assert outside == 'x -d WORK_DIR/wet_quick_adaptive --work-dir WORK_DIR'
+
+
+def test_phases_of_the_runs_asked_for(tmp_path, monkeypatch):
+    """--phases --runs L: L and each of L's lattice phases; with a phase
+    named in --runs, only the runs named."""
+    v = _validate()
+    done = []
+
+    def fake_run(script, args, out_dir, size, reuse):
+        done.append(os.path.basename(out_dir))
+        return dict(command='', failed=True)
+    monkeypatch.setattr(v, 'run_scene', fake_run)
+    monkeypatch.setattr(v, 'plot', lambda *a: None)
+    monkeypatch.setattr(v, 'RESULTS', str(tmp_path))
+    monkeypatch.setattr(v, 'DOCS', str(tmp_path))
+    v.main(['--scene', 'pool', '--phases', '--runs', 'gas band K 6',
+            '--work-dir', str(tmp_path)])
+    assert done == ['pool_quick_gas_band_K_6'] + [
+        'pool_quick_gas_band_K_6_phase_%g' % f for f in v.LATTICE_PHASES]
+    done.clear()
+    v.main(['--scene', 'pool', '--phases', '--runs',
+            'adaptive,adaptive phase 0.5', '--work-dir', str(tmp_path)])
+    assert done == ['pool_quick_adaptive', 'pool_quick_adaptive_phase_0.5']
