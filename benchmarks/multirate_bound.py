@@ -25,10 +25,9 @@ what multi-rate stepping would cost:
 
 Both are upper bounds on the speed-up of the force evaluation: they leave
 out the cost of the bookkeeping, of the neighbour-search update and the
-domain update (each sub-step), of the tools, and any loss of accuracy.
-The wall time of a step is about three quarters the gas-gas pair loop
-(``docs/accuracy_cost.md``), so the step's speed-up is below
-``pair_bound``.  Neighbours are pairs closer than 2 max(h_i, h_j), the
+domain update (each sub-step), of the tools, and any loss of accuracy; a
+step, of which the force evaluation is a part (PySPH's ``--profile``),
+gains less than ``pair_bound``.  Neighbours are pairs closer than 2 max(h_i, h_j), the
 support the neighbour search of the scheme uses.  ``--periodic-x W``
 wraps x with period W (the drop scenes: 0.02 m).  The result, with the
 commit and the command, goes to
@@ -44,28 +43,20 @@ from pysph_adaptive.benchmarking import write_results
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-SOLIDS = ('wall', 'body', 'gate', 'tank', 'lid')
-
 
 def load_state(fname):
-    """Positions, h, per-particle dt limits (inf for solids) and the time
-    of one saved state."""
+    """Positions (x, y, z; z = 0 in 2D), h, per-particle dt limits and the
+    time of one saved state.  Fluid arrays carry ``dt_adapt``; solids,
+    which do not step, get an infinite limit."""
     from pysph.solver.utils import load
     data = load(fname)
     xs, hs, dts = [], [], []
-    for name, pa in data['arrays'].items():
+    for pa in data['arrays'].values():
         n = pa.get_number_of_particles()
-        if n == 0:
-            continue
-        pts = np.column_stack([pa.get('x'), pa.get('y')] + (
-            [pa.get('z')] if np.ptp(pa.get('z')) > 0 else []))
-        fluid = name not in SOLIDS and 'dt_adapt' in pa.properties
-        xs.append(pts)
+        xs.append(np.column_stack([pa.get(a) for a in 'xyz']))
         hs.append(pa.get('h'))
-        dts.append(pa.get('dt_adapt') if fluid else np.full(n, np.inf))
-    dim = max(p.shape[1] for p in xs)
-    xs = [p if p.shape[1] == dim else np.column_stack(
-        [p, np.zeros(len(p))]) for p in xs]
+        dts.append(pa.get('dt_adapt') if 'dt_adapt' in pa.properties
+                   else np.full(n, np.inf))
     return (np.vstack(xs), np.concatenate(hs), np.concatenate(dts),
             float(data['solver_data']['t']))
 

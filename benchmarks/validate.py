@@ -683,8 +683,8 @@ def main(argv=None):
             # the phases of the runs asked for (default: adaptive, uniform)
             bases = [r[0] for r in todo if r[0] in o.runs.split(',')] \
                 if o.runs else ['adaptive', 'uniform']
-            base = [r for r in todo if r[0] in ('adaptive', 'uniform')]
-            todo = (todo if o.runs else base) + phase_runs(todo, bases)
+            todo = (todo if o.runs else [r for r in todo if r[0] in bases]
+                    ) + phase_runs(todo, bases)
         wanted = o.runs.split(',') if o.runs else None
         if o.phases and wanted and not any(' phase ' in k for k in wanted):
             # the phases of every run asked for, unless some are named

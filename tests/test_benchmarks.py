@@ -398,7 +398,8 @@ def test_multirate_bound_bins_and_bounds():
     mb = load_benchmark('multirate_bound')
     x = np.arange(40) * 1.0
     pts = np.column_stack([x, np.zeros(40)])
-    h = np.full(40, 0.75)            # neighbours: the next and the one after
+    h = np.full(40, 0.75)            # 2h = 1.5: each particle's neighbour
+                                     # is the next one
     same = mb.bound(pts, h, np.ones(40), max_bin=3)
     assert same['pair_bound'] == 1.0 and same['query_bound'] == 1.0
     assert same['bin_sizes'] == [40, 0, 0, 0]
@@ -407,8 +408,12 @@ def test_multirate_bound_bins_and_bounds():
     b, fluid = mb.bins(dt, pairs, max_bin=3)
     assert fluid.all() and b[:20].max() == 0 and b[-1] == 3
     assert np.abs(b[pairs[:, 0]] - b[pairs[:, 1]]).max() <= 1
+    assert list(b[18:24]) == [0, 0, 1, 2, 3, 3]
+    # 39 pairs: 20 at bin 0, one each at 1 and 2, 17 at 3
     res = mb.bound(pts, h, dt, max_bin=3)
-    assert 1.0 < res['pair_bound'] < 8.0
+    assert res['pair_bound'] == pytest.approx(39 / (20 + 0.5 + 0.25
+                                                    + 17 / 8), rel=1e-12)
+    assert res['bin_sizes'] == [20, 1, 1, 18]
     # a wall particle (infinite limit) does not step and sets no bin
     dt_wall = np.r_[np.ones(39), np.inf]
     res = mb.bound(pts, h, dt_wall, max_bin=3)

@@ -252,7 +252,8 @@ class DropImpact(TwoPhaseApplication):
         the box's depth along z equals its width.  Along the periodic axes
         every band keeps the finest lattice's column count modulo 2, so no
         coarse gas column lies on the impact axis between the drop's two
-        central columns (``adaptive_lattice``'s ``parity_axes``)."""
+        central columns (``adaptive_lattice``'s ``parity_axes``; at
+        ``--lattice-phase`` 0, where the axis falls between two columns)."""
         dx, w, dim = self.dx, self.width, self.dim
         box = self.box()
         layout, self.n_reference = phase_points(
