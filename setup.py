@@ -9,7 +9,7 @@ setup(
     long_description_content_type='text/markdown',
     packages=find_packages(include=['pysph_adaptive', 'pysph_adaptive.*']),
     # Cython source compiled at first use (pysph_adaptive.nnps).
-    package_data={'pysph_adaptive': ['*.pyx']},
+    package_data={'pysph_adaptive': ['*.pyx', 'data/*.csv']},
     python_requires='>=3.9',
     install_requires=[
         'pysph==1.0b2', 'compyle>=0.9.1', 'cyarray>=1.2', 'numpy>=2,<3',

@@ -18,9 +18,11 @@ quantity in each run's ``results.json`` is compared with the reference of
   ``FRONT_WINDOW``, against the bore speed of Stoker's wet-bed solution
   for H1 = 0.15 m over H2 = 0.018 m (1.186 m/s).  The gate lifts at 1 m/s
   instead of vanishing, which delays the front but not its speed.
-* ``cylinder``: the penetration depth against the momentum theory with the
-  von Karman and the Wagner added mass (a band), while the theory holds
-  (depth <= R); and whether the body's speed decays monotonically.
+* ``cylinder``: the penetration depth against Greenhow & Lin's experiment
+  at its points (the relative error at each), and against the momentum
+  theory with the von Karman and the Wagner added mass (a band) while the
+  theory holds (depth <= R); and whether the body's speed decays
+  monotonically.
 * ``wet``, ``pool``: the drop's penetration below the undisturbed surface
   against U t / 2, the interface speed of equal-density impact, over the
   first R / U0 after contact (wet film: half of it, before the wall is
@@ -106,7 +108,15 @@ def cylinder_runs(size):
             ('as printed', base + ['--scheme-as-printed']),
             ('no sponge', base + ['--sponge-width', '0']),
             ('sponge 0.1 m', base + ['--sponge-width', '0.1']),
-            ('relaxed start', base + ['--relax-iterations', '200'])]
+            ('relaxed start', base + ['--relax-iterations', '200']),
+            # walls counted by volume in N_i: a coarse particle next to
+            # the finer wall keeps its h (docs/parameters.md)
+            ('wall count volume', base + ['--wall-count', 'volume']),
+            # finer than 4 mm the air squeezed out beside the body needs
+            # both: the faster gas and the coarse gas's h kept by walls
+            ('finest 3 mm c_g 200 wall count volume', base + [
+                '--dx', '0.003', '--c-gas', '200', '--wall-count',
+                'volume'])]
 
 
 #: Refinement zones about the impact axis of the ``gas fine within`` runs
@@ -317,10 +327,41 @@ def rebound_after(t, v, t_from):
     return float(np.max(vv - np.minimum.accumulate(vv)))
 
 
+def against_series(t, d, t_ref, d_ref, name='experiment', diameter=0.11):
+    """A penetration history ``(t, d)`` at the points of a reference
+    series that it reaches, deeper than D/10 (nearer the surface a
+    relative error measures the digitising more than the run): the
+    relative error at each point, its mean and largest size, and the mean
+    absolute difference (m), keyed ``<name>_...``."""
+    sel = (d_ref >= 0.1 * diameter) & (t_ref <= t[-1] * (1 + 1e-9))
+    if not sel.any():
+        return {}
+    rel = (np.interp(t_ref[sel], t, d) - d_ref[sel]) / d_ref[sel]
+    return {name + '_t': t_ref[sel].tolist(),
+            name + '_rel_error': rel.tolist(),
+            name + '_error_mean': float(np.abs(rel).mean()),
+            name + '_error_max': float(np.abs(rel).max()),
+            name + '_abs_error_mean_m': float(np.mean(np.abs(
+                rel * d_ref[sel])))}
+
+
 def compare_cylinder(runs, radius=0.055):
-    from pysph_adaptive.references import band_error, cylinder_entry
-    out = dict(reference='momentum theory, von Karman and Wagner added '
-               'mass, with buoyancy', runs={})
+    """The penetration against Greenhow & Lin's experiment at its points
+    (and, for scale, Sun et al.'s SPH and BEM solutions against the same
+    points), and against the momentum theory's band while it holds."""
+    from pysph_adaptive.references import (CYLINDER_SERIES, band_error,
+                                           cylinder_entry,
+                                           greenhow_lin_penetration)
+    series_of = {k: greenhow_lin_penetration(k) for k in CYLINDER_SERIES}
+    published = {}
+    for name, (ts, ds) in series_of.items():
+        published[name] = dict(t=ts.tolist(), penetration=ds.tolist())
+        if name != 'experiment':
+            published[name].update(against_series(
+                ts, ds, *series_of['experiment']))
+    out = dict(reference='Greenhow & Lin 1983; momentum theory (von '
+               'Karman, Wagner) with buoyancy', published=published,
+               runs={})
     for label, res in runs.items():
         if res.get('failed'):
             out['runs'][label] = dict(failed=True, status=res['status'])
@@ -342,7 +383,11 @@ def compare_cylinder(runs, radius=0.055):
             band_error_mean=float(err.mean()) if ok.any() else None,
             band_error_max=float(err.max()) if ok.any() else None,
             speed_rebound_after_half_immersion_m_s=rebound_after(
-                t, v, float(t[ok].max()) if ok.any() else 0.0))
+                t, v, float(t[ok].max()) if ok.any() else 0.0),
+            **against_series(t, d, *series_of['experiment']))
+        for name in ('sph', 'bem'):
+            out['runs'][label].update(against_series(
+                t, d, *series_of[name], name=name))
     return out
 
 
@@ -494,6 +539,17 @@ def plot(scene, result, fname):
             if not r.get('failed'):
                 ax.plot(r['t'], r['penetration'], 'o-', ms=3,
                         color='C%d' % k, label=label)
+        pub = result.get('published', {})
+        for name, style, text in (
+                ('sph', 'k-.', 'Sun et al. 2018, delta-plus SPH D/dx 200'),
+                ('bem', 'k:', 'Sun et al. 2018, BEM')):
+            if name in pub:
+                ax.plot(pub[name]['t'], pub[name]['penetration'], style,
+                        lw=1, label=text)
+        if 'experiment' in pub:
+            ax.plot(pub['experiment']['t'], pub['experiment']['penetration'],
+                    'ks', mfc='none', ms=7, label='Greenhow & Lin 1983 '
+                    '(read by a third party from Sun et al.)')
         from pysph_adaptive.references import cylinder_entry
         tt = np.linspace(0, t.max(), 200)
         ax2.plot(tt, cylinder_entry(tt, 0.055, 500.0, 1000.0, 2.955)[1],
@@ -534,7 +590,7 @@ def plot(scene, result, fname):
     if scene in ('dam', 'cylinder'):
         ax.set_xlabel('t (s)')
     ax.set_title('%s: %s' % (scene, result['reference']), fontsize=9)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc='lower right' if scene == 'cylinder' else None)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(fname, dpi=110)
@@ -740,11 +796,10 @@ def main(argv=None):
         plot(scene, result, png)
         print('validate: wrote', fname, png)
         for label, r in result['runs'].items():
-            keys = [k for k in r if k.endswith(('error', 'error_mean',
-                                                'error_max', '_m_s',
-                                                'fraction', 'wagner_mean',
-                                                '_rel', 'spacings'))
-                    or k.startswith('speed_rebound') or k == 't_end']
+            keys = [k for k in r if not isinstance(r[k], list) and (
+                k.endswith(('error', 'error_mean', 'error_max', '_m_s',
+                            'fraction', 'wagner_mean', '_rel', 'spacings'))
+                or k.startswith('speed_rebound') or k == 't_end')]
             print('  %-11s' % label, ', '.join('%s=%s' % (k, r[k])
                                                for k in keys))
         for base, e in result.get('phase_ensemble', {}).items():

@@ -1,8 +1,8 @@
 """Independent references for the scenes' measured quantities.
 
 Each function is a published theory with no free parameter, evaluated for
-the scene's own geometry, so that a simulation can be held against
-something it was not tuned to.  ``benchmarks/validate.py`` compares the
+the scene's own geometry, or published measurements of the scene's case,
+so that a simulation can be held against something it was not tuned to.  ``benchmarks/validate.py`` compares the
 scenes with them and ``docs/validation.md`` reports the errors.
 
 * Dam break over a wet bed (Sec. 4.5): the bore of Stoker's (1957)
@@ -23,10 +23,16 @@ scenes with them and ``docs/validation.md`` reports the errors.
   Fig. 3 by the PySPH project (``pysph.examples.db_exp_data``, part of
   the installed PySPH).
 
-The experiments the paper compares with (Greenhow & Lin 1983 for the
-cylinder, Janosi et al. 2004 for the dam break) are published as figures
-only; no digitised numbers of them are kept here (``docs/validation.md``).
+* Water entry of a cylinder, experiment: the half-buoyant cylinder's
+  penetration measured by Greenhow & Lin (1983), with the delta-plus SPH
+  and boundary-element solutions of Sun et al. (2018),
+  :func:`greenhow_lin_penetration` -- read from Sun et al.'s figure by a
+  third party; the data files in ``pysph_adaptive/data`` name the source.
+
+The dam-break experiment the paper compares with (Janosi et al. 2004) is
+published as figures only; no digitised numbers of it are kept here.
 """
+import os
 import numpy as np
 
 
@@ -184,3 +190,36 @@ def martin_moyce_front():
                                             get_martin_moyce_2)
     return {'a = 1.125 in': get_martin_moyce_1(),
             'a = 2.25 in': get_martin_moyce_2()}
+
+
+DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), 'data')
+
+#: The series of :func:`greenhow_lin_penetration`: data file per label.
+CYLINDER_SERIES = {
+    'experiment': 'greenhow_lin_1983_half_buoyant.csv',
+    'sph': 'sun_2018_half_buoyant_sph.csv',
+    'bem': 'sun_2018_half_buoyant_bem.csv',
+}
+
+
+def greenhow_lin_penetration(series='experiment', diameter=0.11, g=9.81):
+    r"""Penetration of the half-buoyant cylinder (D = 0.11 m, 500 kg/m^3,
+    entering at 2.955 m/s), in SI units.
+
+    ``series`` is ``'experiment'`` (Greenhow & Lin 1983, six points over
+    the first 0.12 s), ``'sph'`` (Sun et al. 2018, delta-plus SPH at
+    D/dx = 200) or ``'bem'`` (the boundary-element solution Sun et al.
+    plot).  The files hold the dimensionless :math:`t \sqrt{g/D}` and
+    :math:`(y_0 - y)/D` of the figure they were read from; this returns
+    ``(t, depth)`` in s and m, t from first contact, sorted in t.  The
+    points were digitised by a third party from Sun et al.'s figure (the
+    files' headers name it): their reading error is not known, so a
+    comparison reports the error at each point, not a fitted curve.
+    """
+    if series not in CYLINDER_SERIES:
+        raise ValueError('series must be one of %s, got %r'
+                         % (sorted(CYLINDER_SERIES), series))
+    data = np.loadtxt(os.path.join(DATA, CYLINDER_SERIES[series]),
+                      delimiter=',', ndmin=2)
+    data = data[np.argsort(data[:, 0])]
+    return data[:, 0] / np.sqrt(g / diameter), data[:, 1] * diameter

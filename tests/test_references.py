@@ -3,9 +3,10 @@ laws they are built from."""
 import numpy as np
 import pytest
 
-from pysph_adaptive.references import (added_mass, band_error, cylinder_entry,
-                                       segment_area, stoker_wet_bed,
-                                       wetted_halfwidth)
+from pysph_adaptive.references import (CYLINDER_SERIES, added_mass,
+                                       band_error, cylinder_entry,
+                                       greenhow_lin_penetration, segment_area,
+                                       stoker_wet_bed, wetted_halfwidth)
 
 G = 9.81
 
@@ -63,3 +64,21 @@ def test_band_error():
     assert band_error(1.0, 0.5, 2.0) == 0.0
     assert abs(band_error(3.0, 0.5, 2.0) - 0.5) < 1e-15
     assert abs(band_error(0.0, 0.5, 2.0) - 0.25) < 1e-15
+
+
+@pytest.mark.parametrize('series', sorted(CYLINDER_SERIES))
+def test_cylinder_penetration_data_in_si_units(series):
+    """The digitised series come back in s and m from first contact: they
+    start at the surface, deepen, never faster than the 2.955 m/s of
+    entry (the water only slows the body at first), and end in the first
+    0.16 s at a depth of 1.2-1.5 D, as plotted."""
+    t, d = greenhow_lin_penetration(series)
+    assert np.all(np.diff(t) > 0) and np.all(np.diff(d) > 0)
+    assert abs(t[0]) < 1e-3 and abs(d[0]) < 1e-3
+    assert np.all(np.diff(d) / np.diff(t) < 2.955)
+    assert 0.11 < t[-1] < 0.16 and 1.2 * 0.11 < d[-1] < 1.5 * 0.11
+
+
+def test_cylinder_penetration_refuses_an_unknown_series():
+    with pytest.raises(ValueError, match='series'):
+        greenhow_lin_penetration('cip')

@@ -83,6 +83,36 @@ def test_cylinder_band_and_rebound():
                (bumpy[30] - bumpy[29])) < 1e-9
 
 
+def test_cylinder_against_greenhow_lin_points():
+    """A history through the experiment's points has no error there; one
+    10 % deeper everywhere is 0.1 off at each point deeper than D/10, and
+    a run that stops early is compared only at the points it reached."""
+    v = _validate()
+    from pysph_adaptive.references import greenhow_lin_penetration
+    te, de = greenhow_lin_penetration('experiment')
+    t = np.union1d(np.linspace(0.0, 0.2, 801), te)     # through the points
+    d = np.interp(t, te, de)
+    s = np.zeros_like(t)
+    exact = v.compare_cylinder({'a': _res(t, {}, penetration_m=d,
+                                          speed_m_s=s)})['runs']['a']
+    deeper = v.compare_cylinder({'a': _res(t, {}, penetration_m=1.1 * d,
+                                           speed_m_s=s)})['runs']['a']
+    k = t <= 0.05
+    early = v.compare_cylinder({'a': _res(t[k], {}, penetration_m=d[k],
+                                          speed_m_s=s[k])})['runs']['a']
+    n_deep = int(np.sum(de >= 0.011))
+    assert len(exact['experiment_t']) == n_deep == 5
+    assert exact['experiment_error_max'] < 1e-12
+    assert abs(deeper['experiment_error_mean'] - 0.1) < 1e-12
+    assert abs(deeper['experiment_error_max'] - 0.1) < 1e-12
+    assert len(early['experiment_t']) == int(np.sum((de >= 0.011) &
+                                                    (te <= 0.05)))
+    # the published solutions are held against the same points
+    pub = v.compare_cylinder({'a': _res(t, {}, penetration_m=d,
+                                        speed_m_s=s)})['published']
+    assert 0 < pub['sph']['experiment_error_mean'] < 0.5
+
+
 def test_column_front_against_martin_moyce():
     """A front on the experiment's own points has no error; one a tenth
     of a column ahead is 0.1 off, with a positive bias."""

@@ -28,9 +28,12 @@ def run_and_compare(tmp_path, scene, label):
 BOUNDS = {
     'dam': dict(speed_error=0.20),          # measured 0.193; ~47 min
     # with the default 0.2 m sound-absorbing layer: measured 0.0614 and a
-    # speed rebound of 0.0808 m/s (without it 0.0563 and 0.351); ~6 min
+    # speed rebound of 0.0808 m/s (without it 0.0563 and 0.351); against
+    # Greenhow & Lin's experiment 0.107 mean, and 0.0222 from Sun et al.'s
+    # delta-plus SPH; ~7 min
     'cylinder': dict(band_error_max=0.062,
-                     speed_rebound_after_half_immersion_m_s=0.081),
+                     speed_rebound_after_half_immersion_m_s=0.081,
+                     experiment_error_mean=0.11, sph_error_mean=0.023),
     'wet': dict(error_rel=0.24),            # measured 0.232; ~1 min
     'pool': dict(error_rel=0.22),           # measured 0.213; ~1 min
     'dry': dict(lagging_fraction=0.0),      # measured 0; ~2 min
