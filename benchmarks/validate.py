@@ -145,6 +145,18 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             ('gas C_r 1.05', base + ['--cr-gas', '1.05']),
             # a stiffer liquid (the gas's sound speed): is the gap the
             # film's acoustics?
+            # the fine particles' h beside coarse ones: the raw count of
+            # Eqs. (8)-(9) widens it, the count by volume does not
+            ('eq8', base + ['--h-update', 'eq8']),
+            ('uniform eq8', base + ['--no-adaptive', '--h-update', 'eq8']),
+            ('volume count', base + ['--neighbour-count', 'volume']),
+            ('uniform volume count', base + ['--no-adaptive',
+                                             '--neighbour-count', 'volume']),
+            ('eq8 volume count', base + ['--h-update', 'eq8',
+                                         '--neighbour-count', 'volume']),
+            ('uniform eq8 volume count', base + [
+                '--no-adaptive', '--h-update', 'eq8', '--neighbour-count',
+                'volume']),
             ('c_l 300', base + ['--c-liquid', '300']),
             ('uniform c_l 300', base + ['--no-adaptive', '--c-liquid',
                                         '300'])] + [

@@ -668,6 +668,40 @@ class NeighbourCount(Equation):
             d_hsum[d_idx] += s_h[s_idx]
 
 
+class NeighbourCountByVolume(Equation):
+    r"""**Neighbour number by volume** :math:`N_i` for Eqs. (8)-(9) of Yang &
+    Kong (not in the paper): each fluid neighbour counts by the space it
+    fills, its volume over the counting particle's.
+
+    .. math:: N_i = \sum_{j,\ r_{ij} < 2h_i} \frac{V_j}{V_i}, \qquad
+              N_i\langle h\rangle_i = \sum_{j,\ r_{ij} < 2h_i}
+              \frac{V_j}{V_i}\, h_j, \qquad V = m/\rho
+
+    At one spacing it is the raw count of Eq. (10) (to the density's
+    variation).  Where the resolution changes, the raw count takes a
+    coarse neighbour, which fills 2^d times the space of a fine one, for
+    one: a fine particle beside coarse ones counts fewer than N_r and
+    Eq. (8) widens its h (h = 1.13 h_0 with half the support coarse at
+    C = 2), and Eq. (9)'s mean h widens it further towards the coarse
+    neighbours' (1.17 h_0).  By volume the count fills its support as on
+    a lattice and Eq. (8) keeps h = 1.5 times the particle's own spacing;
+    the mean h of Eq. (9), weighted by volume, leans on the coarse side
+    more than the raw mean.  Solid neighbours are counted by volume too
+    (:class:`NeighbourCountSolidVolume`).
+    """
+
+    def initialize(self, d_idx, d_nnbr, d_hsum):
+        d_nnbr[d_idx] = 0.0
+        d_hsum[d_idx] = 0.0
+
+    def loop(self, d_idx, s_idx, d_h, d_m, d_rho, s_h, s_m, s_rho, d_nnbr,
+             d_hsum, RIJ):
+        if RIJ < 2.0 * d_h[d_idx]:
+            w = s_m[s_idx] * d_rho[d_idx] / (s_rho[s_idx] * d_m[d_idx])
+            d_nnbr[d_idx] += w  # Eq. (10), by volume
+            d_hsum[d_idx] += w * s_h[s_idx]
+
+
 class SmoothNeighbourCount(Equation):
     r"""**Kernel estimate of the neighbour number** :math:`N_i` for
     Eqs. (8)-(9) of Yang & Kong.

@@ -18,7 +18,8 @@ formulas and the equation numbers of Yang & Kong are documented):
 * the concentration gradient of particle shifting:
   :class:`~.equations.ShiftConcentrationGradient`;
 * the raw neighbour number of Eq. (10):
-  :class:`~.equations.NeighbourCount` (the kernel estimate,
+  :class:`~.equations.NeighbourCount`, or by volume,
+  :class:`~.equations.NeighbourCountByVolume` (the kernel estimate,
   :class:`~.equations.SmoothNeighbourCount`, stays a class of its own).
 
 Why it is faster: PySPH calls each reference class once per pair, and
@@ -47,8 +48,9 @@ from pysph.sph.equation import Equation
 #: (rho_i m_j / rho_j), lighter (the smaller of the two).
 CONTINUITY_NONE, CONTINUITY_MASS, CONTINUITY_VOLUME, CONTINUITY_LIGHTER = \
     0, 1, 2, 3
-#: Neighbour numbers (``count``): none, or the raw count of Eq. (10).
-COUNT_NONE, COUNT_RAW = 0, 1
+#: Neighbour numbers (``count``): none, the raw count of Eq. (10), or by
+#: volume.
+COUNT_NONE, COUNT_RAW, COUNT_VOLUME = 0, 1, 2
 
 
 class FluidPairTerms(Equation):
@@ -119,7 +121,7 @@ class FluidPairTerms(Equation):
         return [continuity_weight, pressure_sum, repulsion_sum,
                 monaghan_pi, viscous_weight]
 
-    def loop_all(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_h, d_rho,
+    def loop_all(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_h, d_m, d_rho,
                  d_p, d_mu, d_dsv, d_c0, d_alpha_av, d_beta_av, d_arho,
                  d_au, d_av, d_aw, d_mumax, d_shx, d_shy, d_shz, d_nnbr,
                  d_hsum, s_x, s_y, s_z, s_u, s_v, s_w, s_h, s_m, s_rho,
@@ -149,6 +151,10 @@ class FluidPairTerms(Equation):
             if self.count == 1 and r < 2.0 * hi:
                 acc[7] += 1.0  # Eq. (10)
                 acc[8] += hj
+            elif self.count == 2 and r < 2.0 * hi:
+                vw = s_m[s_idx] * rhoi / (s_rho[s_idx] * d_m[d_idx])
+                acc[7] += vw  # Eq. (10), by volume
+                acc[8] += vw * hj
             if r <= 1e-12:
                 continue
             g = 0.5 * (SPH_KERNEL.dwdq(r, hi) * hi1  # Eq. (7), mean gradient
@@ -280,6 +286,8 @@ def _flags(eqs, source):
             kw['shift'] = True
         elif cls is eq.NeighbourCount:
             kw['count'] = COUNT_RAW
+        elif cls is eq.NeighbourCountByVolume:
+            kw['count'] = COUNT_VOLUME
         else:
             continue
         used.append(e)

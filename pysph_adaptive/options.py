@@ -33,8 +33,9 @@ CROSS_PHASE_PRESSURES = ('signed', 'no-tension')
 #: The wall pressure each phase sees: extrapolated from that phase alone,
 #: one wall pressure from both phases, or the larger of the two.
 WALL_PRESSURES = ('per-phase', 'shared', 'larger')
-#: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate or raw count.
-NEIGHBOUR_COUNTS = ('smooth', 'count')
+#: Neighbour numbers N_i for Eqs. (8)-(9): kernel estimate, raw count, or
+#: each neighbour by its volume over the counting particle's.
+NEIGHBOUR_COUNTS = ('smooth', 'count', 'volume')
 #: How solid neighbours enter N_i: one each, or by their volume over the
 #: counting particle's.
 WALL_COUNTS = ('particles', 'volume')
@@ -276,8 +277,8 @@ OPTIONS = (
        note='0 = off'),
     _O('neighbour_count', 'count', 'N_i of Eqs. (8)-(9)', kind='choice',
        choices=NEIGHBOUR_COUNTS, param='neighbour_count',
-       note='count (the raw count, as printed) or smooth (a kernel '
-       'estimate)'),
+       note='count (the raw count, as printed), smooth (a kernel '
+       'estimate) or volume (each neighbour by V_j/V_i, solids too)'),
     _O('wall_count', 'particles', 'solid neighbours in N_i of Eqs. '
        '(8)-(9)', kind='choice', choices=WALL_COUNTS, param='wall_count',
        note='particles (one each, as printed) or volume (V_w / V_i each, '

@@ -190,10 +190,12 @@ class YangKongScheme(Scheme):
 
         A wall touched by one phase only gets the same pressure every way.
     neighbour_count : str
-        ``'count'`` (default, the raw count as printed) or ``'smooth'``
-        (kernel estimate of :math:`N_i`); see
-        :class:`~pysph_adaptive.equations.NeighbourCount` and
-        :class:`~pysph_adaptive.equations.SmoothNeighbourCount`.
+        ``'count'`` (default, the raw count as printed), ``'smooth'``
+        (kernel estimate of :math:`N_i`) or ``'volume'`` (each neighbour by
+        its volume, solids too); see
+        :class:`~pysph_adaptive.equations.NeighbourCount`,
+        :class:`~pysph_adaptive.equations.SmoothNeighbourCount` and
+        :class:`~pysph_adaptive.equations.NeighbourCountByVolume`.
     wall_count : str
         How solid neighbours enter :math:`N_i`: ``'particles'`` (default,
         one each, as printed) or ``'volume'``
@@ -467,12 +469,15 @@ class YangKongScheme(Scheme):
         fx = self.effects
         if fx.h_update == 'constant':
             return []
-        by_volume = self.wall_count == 'volume' and fx.solid_names
+        by_volume = (self.wall_count == 'volume' or
+                     self.neighbour_count == 'volume') and fx.solid_names
         sources = list(fx.phases) + ([] if by_volume else fx.solid_names)
         smooth = self.neighbour_count == 'smooth'
         if smooth:
             terms = [eq.SmoothNeighbourCount(dest=f, sources=sources,
                                              dim=self.dim)]
+        elif self.neighbour_count == 'volume':
+            terms = [eq.NeighbourCountByVolume(dest=f, sources=sources)]
         else:
             terms = [eq.NeighbourCount(dest=f, sources=sources)]
         if by_volume:

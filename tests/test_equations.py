@@ -198,3 +198,39 @@ def test_wall_counted_by_volume_is_the_count_of_a_wall_of_own_spacing(
     assert fine_p[0] > 3 * own_p[0]
     assert fine_v[1] == pytest.approx(own_p[2], rel=1e-12)   # mean h = h_i
     assert fine_p[1] < 0.5 * own_p[2]
+
+
+def _count_at_seam(count_cls):
+    """Neighbour number and mean h of a fluid particle on a seam: its own
+    spacing DX for x < 0, twice that for x > 0 (both at h = 1.5 spacings
+    and the same density)."""
+    fx, fy = np.meshgrid(np.arange(-10, 0) * DX + 0.5 * DX,
+                         np.arange(-10, 11) * DX)
+    cx, cy = np.meshgrid(np.arange(0, 5) * 2 * DX + DX,
+                         np.arange(-5, 6) * 2 * DX)
+    x = np.concatenate([fx.ravel(), cx.ravel()])
+    y = np.concatenate([fy.ravel(), cy.ravel()])
+    dx = np.concatenate([np.full(fx.size, DX), np.full(cx.size, 2 * DX)])
+    gas = make_fluid('gas', x, y, dx, default_gas())
+    gas.add_property('nnbr')
+    gas.add_property('hsum')
+    SPHEvaluator(arrays=[gas], equations=[Group(
+        equations=[count_cls(dest='gas', sources=['gas'])],
+        name='seam_' + count_cls.__name__)], dim=2,
+        kernel=YangKongKernel(dim=2)).evaluate()
+    i = int(np.argmin(np.hypot(gas.x + 0.5 * DX, gas.y)))
+    return gas.nnbr[i], gas.hsum[i] / gas.nnbr[i], gas.h[i]
+
+
+def test_volume_count_fills_the_support_on_a_seam():
+    """Beside coarser particles the raw count of Eq. (10) falls short of
+    the lattice's number (a coarse neighbour fills four fine ones' space
+    in 2D), so Eq. (8) would widen h; counted by volume the support is
+    full, as on the fine lattice (28 neighbours at h = 1.5 spacings)."""
+    from pysph_adaptive.equations import NeighbourCount, NeighbourCountByVolume
+    raw, raw_h, h = _count_at_seam(NeighbourCount)
+    vol, vol_h, _ = _count_at_seam(NeighbourCountByVolume)
+    assert raw < 0.8 * 28
+    assert vol == pytest.approx(28, rel=0.1)
+    # the volume-weighted mean h leans further to the coarse side
+    assert h < raw_h < vol_h

@@ -28,6 +28,8 @@ CASES = {
     'dam_break_gate': (None, ['--dx', 0.006, '--dx-max', 0.024]),
     'drop_impact_wet': (None, []),
     'box': (BoxScene, BOX),
+    'drop_impact_wet_volume_count': (scene_class('drop_impact_wet'), [
+        '--neighbour-count', 'volume']),
 }
 SLOW = {
     'cylinder_water_entry': (None, ['--dx', 0.008, '--dx-max', 0.032]),
