@@ -122,6 +122,9 @@ def cylinder_runs(size):
 #: Refinement zones about the impact axis of the ``gas fine within`` runs
 #: (``--fine-within``), mm.
 FINE_WITHIN_MM = (0.5, 1, 2, 3, 4, 6, 8)
+#: Refinement zones about the drop of the ``gas fine near drop`` runs
+#: (``--fine-near-drop``), mm.
+FINE_NEAR_DROP_MM = (0.25, 0.5, 1)
 
 
 def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
@@ -157,6 +160,12 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             ('uniform eq8 volume count', base + [
                 '--no-adaptive', '--h-update', 'eq8', '--neighbour-count',
                 'volume']),
+            # the gas's artificial viscosity grows with h: does the air
+            # squeezed from under the drop meet more of it when coarse?
+            ('gas alpha 0.1', base + ['--alpha-gas', '0.1', '--beta-gas',
+                                      '0.2']),
+            ('uniform gas alpha 0.1', base + ['--no-adaptive', '--alpha-gas',
+                                              '0.1', '--beta-gas', '0.2']),
             ('c_l 300', base + ['--c-liquid', '300']),
             ('uniform c_l 300', base + ['--no-adaptive', '--c-liquid',
                                         '300'])] + [
@@ -164,7 +173,12 @@ def drop_runs(size, t_contact=1e-4, radius=0.5e-3, u0=5.0):
             # the gap the air the drop pushes out?
             ('gas fine within %g mm' % r,
              base + ['--fine-within', '%g' % (r * 1e-3)])
-            for r in FINE_WITHIN_MM]
+            for r in FINE_WITHIN_MM] + [
+            # the gas finest within W of the drop, the zone moving with it:
+            # is the gap the air about the falling drop?
+            ('gas fine near drop %g mm' % w,
+             base + ['--fine-near-drop', '%g' % (w * 1e-3)])
+            for w in FINE_NEAR_DROP_MM]
 
 
 #: ``--phases``: the drop scenes' adaptive and uniform runs with the impact
@@ -296,7 +310,7 @@ def run_scene(script, args, out_dir, size, reuse):
         # a re-read run reports the command it was made with
         with open(info) as fp:
             cmd = cmd[:2] + json.load(fp)['args']
-    res.update(command=shlex.join(cmd[1:]), status=status,
+    res.update(command=shlex.join(cmd[1:]), status=status, out_dir=out_dir,
                wall_time_of_call=wall)
     return res
 
@@ -411,6 +425,32 @@ DROP_WINDOWS = {'dry': (0.5e-3 / (64 * 5.0), 1e-4), 'pool': (0.0, 1e-4),
                 'wet': (0.0, 0.5e-4)}
 
 
+def drop_speed(out_dir, times, u0=5.0):
+    """The drop's mean downward speed (m/s, mass-weighted over the liquid
+    particles that moved at U0 at the start) at ``times``, interpolated
+    between the run's saved outputs in ``out_dir``; ``None`` without
+    them.  Before contact the air under the drop is all that slows it."""
+    from pysph.solver.utils import get_files, load
+    files = get_files(out_dir) if out_dir and os.path.isdir(out_dir) else []
+    if not files:
+        return None
+    first = load(files[0])['arrays']['liquid']
+    uid = first.uid[first.v < -0.5 * u0]
+    t, v = [], []
+    for f in files:
+        data = load(f)
+        tt = data['solver_data']['t']
+        if tt < min(times) - 2e-5 or tt > max(times) + 2e-5:
+            continue
+        liq = data['arrays']['liquid']
+        mine = np.isin(liq.uid, uid)
+        t.append(tt)
+        v.append(-np.sum(liq.m[mine] * liq.v[mine]) / np.sum(liq.m[mine]))
+    if len(t) < 2:
+        return None
+    return [float(x) for x in np.interp(times, t, v)]
+
+
 def compare_drop(runs, scene, radius=0.5e-3, u0=5.0, t_contact=1e-4):
     """Wet film and pool: the drop's penetration below the undisturbed
     surface against U t / 2 (equal-density impact), the mean absolute
@@ -454,6 +494,12 @@ def compare_drop(runs, scene, radius=0.5e-3, u0=5.0, t_contact=1e-4):
             entry.update(error_mean_mm=float(diff.mean()),
                          error_rel=float(diff.mean() / ref.max()),
                          error_in_spacings=float(diff.mean() / dx_mm))
+            # the drop's speed at contact and a tenth of R/U after it
+            speeds = drop_speed(res.get('out_dir'), [
+                t_contact, t_contact + 0.1 * radius / u0], u0)
+            if speeds is not None:
+                entry.update(drop_speed_at_contact_m_s=speeds[0],
+                             drop_speed_after_contact_m_s=speeds[1])
         out['runs'][label] = entry
     return out
 

@@ -19,6 +19,7 @@ from pysph_adaptive.scenes.drop_impact_wet import DropImpactWet
     (['--U0=-5'], 'U0'),
     (['--lattice-phase', '1'], r'lattice-phase must be in \[0, 1\)'),
     (['--fine-within=-1e-3'], r'fine-within .* must be finite and >= 0'),
+    (['--fine-near-drop', 'nan'], r'fine-near-drop .* finite and >= 0'),
     (['--cr-gas', '1.5'], r'--cr-gas .* \[1, 1.2\]'),
     (['--cr-liquid', '0.9'], r'cr-liquid .* \[1, 1.2\]'),
     (['--gamma-s', '1.2'], 'gamma_s must be > 2 gamma_m'),

@@ -182,3 +182,50 @@ def test_fine_within_keeps_the_gas_about_the_axis_finest(tmp_path):
     edge = np.abs(zoned.axis_distance(pts[:, 0], None) - R - 0.5 *
                   spec.band_k * spec.ds_min) < 0.5 * zoned.dx
     assert edge.sum() > 10 and np.all(ref[edge] == spec.ds_min)
+
+
+def test_fine_near_drop_keeps_the_gas_about_the_drop_finest(tmp_path):
+    """``--fine-near-drop W``: at the start the gas within W of the drop
+    has the finest spacing (without the option part of it is coarse); the
+    zone is measured from the drop's particles once they exist, so it
+    moves with them."""
+    from pysph_adaptive.adaptivity import band_distance, reference_spacing
+    W = 0.5e-3
+    apps = []
+    for sub, extra in (('a', []), ('b', ['--fine-near-drop', str(W)])):
+        app = DropImpactWet(fname='wet')
+        app.options = app.arg_parse.parse_args(
+            ['-d', str(tmp_path / sub), '-q'] + extra)
+        app.output_dir = str(tmp_path / sub)
+        app.consume_user_options()
+        apps.append(app)
+    plain, zoned = apps
+    (cx, cy), = zoned.drop_centres()
+    ring = {}
+    for app in apps:
+        pa = {p.name: p for p in app.create_particles()}
+        g = pa['gas']
+        r = np.hypot(g.get('x') - cx, g.get('y') - cy)
+        near = (r > 0.5 * zoned.diameter) & (r < 0.5 * zoned.diameter + W)
+        ring[app] = ((g.get('m') / g.get('rho')) ** 0.5)[near]
+        if app is zoned:
+            arrays = pa
+    assert len(ring[zoned]) > 50
+    assert np.allclose(ring[zoned], zoned.dx, rtol=0.05)
+    assert np.any(ring[plain] > 1.15 * plain.dx)    # the next band
+    # the drop's particles moved down by 0.3 mm: the zone follows them
+    liq, gas = arrays['liquid'], arrays['gas']
+    drop = np.isin(liq.get('uid'), zoned.drop_uids)
+    liq.get('y')[drop] -= 0.3e-3
+    zoned.particles = list(arrays.values())
+    pts = np.column_stack([gas.get('x'), gas.get('y')])
+    above = np.column_stack([[cx], [cy + 0.5 * zoned.diameter + 0.9 * W]])
+    below = np.column_stack([[cx + 0.4e-3], [cy - 0.5 * zoned.diameter
+                                             - 0.2e-3]])
+    assert zoned.near_drop(above)[0] > 0          # left behind
+    assert zoned.near_drop(below)[0] == 0         # reached
+    spec = zoned.effects.adaptive['gas']
+    other = np.column_stack([liq.get('x'), liq.get('y')])
+    ref = reference_spacing(band_distance(pts, other, spec, zoned.box()),
+                            spec)
+    assert np.all(ref[zoned.near_drop(pts) == 0] == spec.ds_min)

@@ -175,6 +175,12 @@ class DropImpact(TwoPhaseApplication):
                            'the bands grading away from it: a refinement '
                            'zone about the impact; 0: none (default '
                            '%(default)s).')
+        group.add_argument('--fine-near-drop', type=float, default=0.0,
+                           dest='fine_near_drop',
+                           help='Keep the adaptive gas within this distance '
+                           '(m) of the drop\'s liquid at the finest spacing, '
+                           'the zone moving with the drop, the bands grading '
+                           'away from it; 0: none (default %(default)s).')
 
     def consume_scene_options(self):
         o = self.options
@@ -205,6 +211,13 @@ class DropImpact(TwoPhaseApplication):
             raise ValueError('fine-within (refinement zone about the impact '
                              'axis) must be finite and >= 0 m, got %r'
                              % o.fine_within)
+        if not (np.isfinite(o.fine_near_drop) and o.fine_near_drop >= 0):
+            raise ValueError('fine-near-drop (refinement zone about the '
+                             'drop) must be finite and >= 0 m, got %r'
+                             % o.fine_near_drop)
+        if o.fine_near_drop > 0 and self.dim != 2:
+            raise ValueError('fine-near-drop: the 2D drop scenes only, got '
+                             'a %dD scene' % self.dim)
         if not 0.0 <= o.lattice_phase < 1.0:
             raise ValueError('lattice-phase must be in [0, 1) finest '
                              'spacings, got %r' % o.lattice_phase)
@@ -247,8 +260,9 @@ class DropImpact(TwoPhaseApplication):
         if 'gas' in phases:
             adaptive = self.adaptive_specs({'gas': (self.dx, self.dx_max),
                                             'liquid': (self.dx, self.dx_max)})
-            if 'gas' in adaptive and self.options.fine_within > 0:
-                adaptive['gas'].fine_region = self.near_axis
+            if 'gas' in adaptive and (self.options.fine_within > 0 or
+                                      self.options.fine_near_drop > 0):
+                adaptive['gas'].fine_region = self.refinement_zone
         return SceneEffects(
             adaptive=adaptive, phases=phases, gravity=(0.0, -9.81, 0.0),
             viscosity=self.options.viscosity, artificial_viscosity=True,
@@ -325,6 +339,52 @@ class DropImpact(TwoPhaseApplication):
         if z is None:
             d = np.minimum(d, self.width - d)
         return np.maximum(d - self.options.fine_within, 0.0)
+
+    def near_drop(self, pts):
+        """Distance of ``pts`` to the refinement zone of
+        ``--fine-near-drop``, the points within that distance of the drop's
+        liquid (0 inside): of its particles (``drop_uids``) once they
+        exist, so that the zone moves with the drop, of the drops' circles
+        before (the start lattice).  Periodic along x."""
+        pts = np.asarray(pts, float)[:, :2]
+        liquid = next((pa for pa in (getattr(self, 'particles', None) or ())
+                       if pa.name == 'liquid'), None)
+        drop = None
+        if liquid is not None and getattr(self, 'drop_uids', None) is not None:
+            n = liquid.get_number_of_particles(real=True)
+            mine = np.isin(liquid.get('uid')[:n], self.drop_uids)
+            if mine.any():
+                drop = np.column_stack([liquid.get('x')[:n][mine],
+                                        liquid.get('y')[:n][mine]])
+        if drop is None:
+            d = np.full(len(pts), np.inf)
+            for c in self.drop_centres():
+                dx = np.abs(pts[:, 0] - c[0])
+                dx = np.minimum(dx, self.width - dx)
+                r = np.hypot(dx, pts[:, 1] - c[1])
+                d = np.minimum(d, np.maximum(r - 0.5 * self.diameter, 0.0))
+        else:
+            from scipy.spatial import cKDTree
+            # periodic in x; y shifted to start at 0 in a box far taller
+            # than the scene, so that it never wraps
+            lo = min(pts[:, 1].min(), drop[:, 1].min())
+            q = np.column_stack([np.mod(pts[:, 0], self.width),
+                                 pts[:, 1] - lo])
+            p = np.column_stack([np.mod(drop[:, 0], self.width),
+                                 drop[:, 1] - lo])
+            tall = max(q[:, 1].max(), p[:, 1].max()) + 10 * self.height
+            d, _ = cKDTree(p, boxsize=[self.width, tall]).query(q)
+        return np.maximum(d - self.options.fine_near_drop, 0.0)
+
+    def refinement_zone(self, pts):
+        """Distance of ``pts`` to the gas's refinement zone: the nearer of
+        ``--fine-within`` (about the axis) and ``--fine-near-drop``."""
+        d = np.full(len(pts), np.inf)
+        if self.options.fine_within > 0:
+            d = np.minimum(d, self.near_axis(pts))
+        if self.options.fine_near_drop > 0:
+            d = np.minimum(d, self.near_drop(pts))
+        return d
 
     def drop_penetration(self, arrays):
         """How far the drop's liquid on the impact axis reaches below the
