@@ -119,14 +119,13 @@ class FluidPairTerms(Equation):
 
     def _get_helpers_(self):
         return [continuity_weight, pressure_sum, repulsion_sum,
-                monaghan_pi, viscous_weight]
+                monaghan_pi, viscous_weight, count_weight]
 
     def loop_all(self, d_idx, d_x, d_y, d_z, d_u, d_v, d_w, d_h, d_m, d_rho,
-                 d_p, d_mu, d_dsv, d_c0, d_alpha_av, d_beta_av, d_arho,
-                 d_au, d_av, d_aw, d_mumax, d_shx, d_shy, d_shz, d_nnbr,
-                 d_hsum, s_x, s_y, s_z, s_u, s_v, s_w, s_h, s_m, s_rho,
-                 s_p, s_mu, s_dsv, s_c0, s_alpha_av, s_beta_av, NBRS,
-                 N_NBRS, SPH_KERNEL):
+                 d_p, d_mu, d_dsv, d_c0, d_alpha_av, d_beta_av, d_arho, d_au,
+                 d_av, d_aw, d_mumax, d_shx, d_shy, d_shz, d_nnbr, d_hsum, s_x,
+                 s_y, s_z, s_u, s_v, s_w, s_h, s_m, s_rho, s_p, s_mu, s_dsv,
+                 s_c0, s_alpha_av, s_beta_av, NBRS, N_NBRS, SPH_KERNEL):
         k, n = declare('int', 2)
         s_idx = declare('long')
         xij = declare('matrix(3)')
@@ -136,6 +135,7 @@ class FluidPairTerms(Equation):
         hi = d_h[d_idx]
         rhoi = d_rho[d_idx]
         hi1 = 1.0 / hi
+        vi1 = rhoi / d_m[d_idx]        # 1 / V_i
         alpha = 0.5 * (d_alpha_av[0] + s_alpha_av[0])
         beta = 0.5 * (d_beta_av[0] + s_beta_av[0])
         csum = d_c0[0] + s_c0[0]
@@ -148,13 +148,10 @@ class FluidPairTerms(Equation):
             r2 = xij[0] * xij[0] + xij[1] * xij[1] + xij[2] * xij[2]
             r = sqrt(r2)
             hj = s_h[s_idx]
-            if self.count == 1 and r < 2.0 * hi:
-                acc[7] += 1.0  # Eq. (10)
-                acc[8] += hj
-            elif self.count == 2 and r < 2.0 * hi:
-                vw = s_m[s_idx] * rhoi / (s_rho[s_idx] * d_m[d_idx])
-                acc[7] += vw  # Eq. (10), by volume
-                acc[8] += vw * hj
+            if self.count > 0 and r < 2.0 * hi:
+                w = count_weight(self.count, s_m[s_idx] / s_rho[s_idx] * vi1)
+                acc[7] += w  # Eq. (10)
+                acc[8] += w * hj
             if r <= 1e-12:
                 continue
             g = 0.5 * (SPH_KERNEL.dwdq(r, hi) * hi1  # Eq. (7), mean gradient
@@ -194,8 +191,7 @@ class FluidPairTerms(Equation):
         d_au[d_idx] += acc[1]
         d_av[d_idx] += acc[2]
         d_aw[d_idx] += acc[3]
-        if self.continuity > 0:
-            d_arho[d_idx] += acc[0]
+        d_arho[d_idx] += acc[0]        # 0 without continuity: unchanged
         if self.artificial_viscosity > 0:
             d_mumax[d_idx] = mumax
         if self.shift > 0:
@@ -205,6 +201,14 @@ class FluidPairTerms(Equation):
         if self.count > 0:
             d_nnbr[d_idx] += acc[7]
             d_hsum[d_idx] += acc[8]
+
+
+def count_weight(form=1, vj_over_vi=1.0):
+    """A neighbour's share of N_i for ``form`` 1 (one, the raw count of
+    Eq. 10) or 2 (its volume over the counting particle's, V_j / V_i)."""
+    if form == 2:
+        return vj_over_vi
+    return 1.0
 
 
 def continuity_weight(form=1, mj=0.0, rhoi=0.0, rhoj=0.0):
