@@ -142,6 +142,20 @@ def test_lattice_phase_moves_the_drop_not_the_lattice(tmp_path):
     assert xs[0] != xs[1]
 
 
+def _wet_without_and_with(tmp_path, *extra):
+    """Two wet-film scenes set up (options read, no particles yet): the
+    default and one with ``extra`` options."""
+    apps = []
+    for sub, more in (('a', []), ('b', list(extra))):
+        app = DropImpactWet(fname='wet')
+        app.options = app.arg_parse.parse_args(
+            ['-d', str(tmp_path / sub), '-q'] + more)
+        app.output_dir = str(tmp_path / sub)
+        app.consume_user_options()
+        apps.append(app)
+    return apps
+
+
 def test_fine_within_keeps_the_gas_about_the_axis_finest(tmp_path):
     """``--fine-within R``: at the start every gas particle within R of
     the impact axis has the finest spacing, the bands grade away from the
@@ -149,14 +163,7 @@ def test_fine_within_keeps_the_gas_about_the_axis_finest(tmp_path):
     are coarse, and the band refresh keeps the zone finest."""
     from pysph_adaptive.adaptivity import band_distance, reference_spacing
     R = 2e-3
-    apps = []
-    for sub, extra in (('a', []), ('b', ['--fine-within', str(R)])):
-        app = DropImpactWet(fname='wet')
-        app.options = app.arg_parse.parse_args(
-            ['-d', str(tmp_path / sub), '-q'] + extra)
-        app.output_dir = str(tmp_path / sub)
-        app.consume_user_options()
-        apps.append(app)
+    apps = _wet_without_and_with(tmp_path, '--fine-within', str(R))
     plain, zoned = apps
     gas = {}
     for app in apps:
@@ -191,14 +198,7 @@ def test_fine_near_drop_keeps_the_gas_about_the_drop_finest(tmp_path):
     moves with them."""
     from pysph_adaptive.adaptivity import band_distance, reference_spacing
     W = 0.5e-3
-    apps = []
-    for sub, extra in (('a', []), ('b', ['--fine-near-drop', str(W)])):
-        app = DropImpactWet(fname='wet')
-        app.options = app.arg_parse.parse_args(
-            ['-d', str(tmp_path / sub), '-q'] + extra)
-        app.output_dir = str(tmp_path / sub)
-        app.consume_user_options()
-        apps.append(app)
+    apps = _wet_without_and_with(tmp_path, '--fine-near-drop', str(W))
     plain, zoned = apps
     (cx, cy), = zoned.drop_centres()
     ring = {}
