@@ -26,7 +26,8 @@ quantity in each run's ``results.json`` is compared with the reference of
 * ``wet``, ``pool``: the drop's penetration below the undisturbed surface
   against U t / 2, the interface speed of equal-density impact, over the
   first R / U0 after contact (wet film: half of it, before the wall is
-  felt).
+  felt); and the drop's speed at contact and 0.1 R / U0 later, which
+  the air about the falling drop sets.
 * ``dry``: the lamella's spread radius on the wall, which must lead
   Wagner's turn-over point 2 sqrt(R U t), for U t <= R after contact.
 * ``column3d``: the 3D column's surge front, Z = x / L against
