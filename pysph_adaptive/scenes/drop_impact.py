@@ -372,6 +372,8 @@ class DropImpact(TwoPhaseApplication):
                                  pts[:, 1] - lo])
             p = np.column_stack([np.mod(drop[:, 0], self.width),
                                  drop[:, 1] - lo])
+            for a in (q, p):            # mod of a tiny negative x is width
+                a[a[:, 0] >= self.width, 0] = 0.0
             tall = max(q[:, 1].max(), p[:, 1].max()) + 10 * self.height
             d, _ = cKDTree(p, boxsize=[self.width, tall]).query(q)
         return np.maximum(d - self.options.fine_near_drop, 0.0)
