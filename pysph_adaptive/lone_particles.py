@@ -37,9 +37,14 @@ from .domain import remove_trailing_ghosts
 from .scene import _check
 
 
-def lone_particles(points, h, box=None):
+def lone_particles(points, h, box=None, spacing=None):
     """Indices of the particles (rows of ``points``, (n, dim)) whose
-    nearest other particle lies farther than their support radius ``2 h``.
+    nearest other particle lies farther than their support radius ``2 h``
+    -- and, given their own ``spacing`` (the d-th root of m/rho), farther
+    than two of it.  The second condition keeps a particle whose h has
+    shrunk below its spacing (a coarse particle beside a fine wall, whose
+    raw neighbour count fills with wall: docs/parameters.md) from being
+    taken for a bubble while its neighbours sit one spacing away.
     ``box``: an :class:`~pysph_adaptive.adaptivity.Box` for periodic
     sides (minimum image)."""
     points = np.asarray(points, float)
@@ -50,6 +55,8 @@ def lone_particles(points, h, box=None):
     else:
         p, boxsize = points, None
     reach = 2.0 * np.asarray(h, float)
+    if spacing is not None:
+        reach = np.maximum(reach, 2.0 * np.asarray(spacing, float))
     d, _ = cKDTree(p, boxsize=boxsize).query(
         p, k=2, distance_upper_bound=float(reach.max()) * (1 + 1e-12))
     return np.flatnonzero(d[:, 1] > reach)
@@ -137,7 +144,9 @@ class LoneParticleAbsorption(Tool):
         for pa in self.arrays:
             n = pa.get_number_of_particles(real=True)
             pts = self._points(pa, n)
-            lone = lone_particles(pts, pa.get('h')[:n], self.box)
+            spacing = (pa.get('m')[:n] / pa.get('rho')[:n]) ** (
+                1.0 / self.dim)
+            lone = lone_particles(pts, pa.get('h')[:n], self.box, spacing)
             if not len(lone):
                 continue
             into = receivers(pts, lone, self.box)

@@ -29,6 +29,22 @@ def test_a_particle_alone_in_a_hole_is_lone_and_nothing_else_is():
     assert len(lone_particles(pts, np.full(len(pts), 2.2))) == 0
 
 
+def test_a_shrunk_h_beside_neighbours_one_spacing_away_is_not_lone():
+    """A coarse particle whose h fell to 0.45 of its spacing (beside a fine
+    wall) has no neighbour within 2h, but its lattice neighbours sit one
+    spacing away: given its spacing it is not lone; the particle alone in
+    a hole still is."""
+    xs = np.arange(5) * 1.0
+    pts = np.column_stack([a.ravel() for a in np.meshgrid(xs, xs)])
+    h = np.full(len(pts), 0.45)
+    assert len(lone_particles(pts, h)) == len(pts)        # by h alone
+    assert len(lone_particles(pts, h, spacing=np.ones(len(pts)))) == 0
+    hole = lattice_with_hole()
+    assert lone_particles(hole, np.full(len(hole), 2.1),
+                          spacing=np.ones(len(hole))).tolist() == [
+        len(hole) - 1]
+
+
 def test_periodic_neighbour_across_the_side_counts():
     # two points 0.2 apart across the periodic side x = 0 = 10
     pts = np.array([[0.1, 5.0], [9.9, 5.0]])
