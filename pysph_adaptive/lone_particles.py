@@ -15,8 +15,10 @@ momentum stay where they belong.
 
 :class:`LoneParticleAbsorption` looks every ``every`` steps for particles
 of a phase with no particle of the same phase within their kernel support
-2h (:func:`lone_particles`) and merges each into the nearest particle of
-that phase that is not lone itself (:func:`absorb`).  The receiver keeps
+2h, nor within two of their own spacings (:func:`lone_particles`: a
+particle whose h has shrunk beside a fine wall is not a bubble), and
+merges each into the nearest particle of that phase that is not lone
+itself (:func:`absorb`).  The receiver keeps
 its position and density: the lone particle's mass joins it at the
 receiver's density (its volume grows by ``m_lone / rho_receiver``, its
 h by the d-th root of the mass ratio), and the velocity is mass-weighted.
