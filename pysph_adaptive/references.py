@@ -2,8 +2,9 @@
 
 Each function is a published theory with no free parameter, evaluated for
 the scene's own geometry, or published measurements of the scene's case,
-so that a simulation can be held against something it was not tuned to.  ``benchmarks/validate.py`` compares the
-scenes with them and ``docs/validation.md`` reports the errors.
+so that a simulation can be held against something it was not tuned
+to.  ``benchmarks/validate.py`` compares the scenes with them and
+``docs/validation.md`` reports the errors.
 
 * Dam break over a wet bed (Sec. 4.5): the bore of Stoker's (1957)
   shallow-water solution, :func:`stoker_wet_bed`.
